@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.22)
+project(slipwalk VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(SlipwalkOptions)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(HDF5 REQUIRED COMPONENTS C HL)
+find_package(CLI11 2.1 REQUIRED CONFIG)
+find_package(tomlplusplus 3 REQUIRED CONFIG)
+
+# The header-only core: the model, RK4, events, walker, stride map, grid and scan driver.
+add_library(slipwalk_core INTERFACE)
+add_library(slipwalk::core ALIAS slipwalk_core)
+target_include_directories(slipwalk_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(slipwalk_core INTERFACE Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_compile_features(slipwalk_core INTERFACE cxx_std_20)
+
+add_subdirectory(src)
+add_subdirectory(apps)
+
+include(CTest)
+if(BUILD_TESTING)
+  find_package(Catch2 2 REQUIRED CONFIG)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,237 @@
+#pragma once
+/// \file
+/// The scan driver: every configuration of a grid walked for a number of strides, then the
+/// seed's survival test on those that completed them. OpenMP over configurations; each writes
+/// only its own slots, so results are bit-identical for any thread count and any index range.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <utility>
+#include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include <slipwalk/grid.hpp>
+#include <slipwalk/walker.hpp>
+
+namespace slipwalk {
+
+/// What a scan computes; defaults are the seed's scan.
+struct ScanSpec {
+  ModelParameters model;
+  Grid grid;
+  Rules rules = Rules::physical;
+  int strides = 2;              ///< VLOs each configuration must reach
+  double dt = 1e-3;             ///< RK4 step of the stride runs [s]
+  int survival_steps = 10;      ///< touchdowns the survival test counts up to; 0 skips it
+  double survival_dt = 7.5e-4;  ///< RK4 step of the survival test [s]
+  double max_stride_time = 5.0; ///< [s], see WalkSettings
+};
+
+/// A problem with the spec in one line, or an empty string when it is valid.
+inline std::string validate(const ScanSpec& s) {
+  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  const auto axis = [](const Axis& a, const char* name) -> std::string {
+    if (!std::isfinite(a.min) || !std::isfinite(a.max)) return std::string(name) + " range is not finite";
+    if (a.count <= 0) return std::string(name) + " count must be positive, got " + std::to_string(a.count);
+    if (a.max < a.min) return std::string(name) + " range is inverted (max < min)";
+    return {};
+  };
+  if (!positive(s.model.mass)) return "mass must be positive and finite";
+  if (!positive(s.model.stiffness)) return "stiffness must be positive and finite";
+  if (!positive(s.model.leg_length)) return "leg length must be positive and finite";
+  if (!(s.model.gravity >= 0.0 && std::isfinite(s.model.gravity)))
+    return "gravity must be non-negative and finite";
+  for (const auto& [a, name] : {std::pair{&s.grid.energy, "energy"}, std::pair{&s.grid.alpha, "alpha"},
+                                std::pair{&s.grid.y0_fraction, "y0"}}) {
+    if (std::string problem = axis(*a, name); !problem.empty()) return problem;
+  }
+  if (!(s.grid.alpha.min > 0.0) || s.grid.alpha.max > std::numbers::pi / 2) {
+    return "alpha must lie in (0, pi/2] rad";
+  }
+  if (s.grid.y0_fraction.min < 0.0 || s.grid.y0_fraction.max > 1.0) {
+    return "y0 fractions must lie in [0, 1] (of the interval [l0 sin(alpha), l0])";
+  }
+  if (!positive(s.dt)) return "dt must be positive and finite";
+  if (!positive(s.survival_dt)) return "survival dt must be positive and finite";
+  if (!positive(s.max_stride_time)) return "max stride time must be positive and finite";
+  if (s.strides < 1 || s.strides > 100) return "strides must be between 1 and 100";
+  if (s.survival_steps < 0 || s.survival_steps > 100) return "survival steps must be between 0 and 100";
+  return {};
+}
+
+/// Per-configuration results in flat grid order (see Grid::flat); VLO records have
+/// `strides + 1` entries a configuration (index 0 the start), step lengths `strides`.
+struct ScanResults {
+  explicit ScanResults(const ScanSpec& spec)
+      : size(spec.grid.size()),
+        strides(spec.strides),
+        status(size, Status::not_run),
+        strides_completed(size, 0),
+        y_vlo(size * (strides + 1), kNaN),
+        vy_vlo(y_vlo.size(), kNaN),
+        t_vlo(y_vlo.size(), kNaN),
+        step_length(size * strides, kNaN),
+        energy_error(size, kNaN),
+        t_end(size, kNaN),
+        integration_steps(size, 0),
+        steps_survived(size, -1),
+        survival_status(size, Status::not_run) {}
+
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+  std::int64_t size;
+  int strides;
+  std::vector<Status> status; ///< of the stride run; ok = completed all strides
+  std::vector<std::int8_t> strides_completed;
+  std::vector<double> y_vlo;                   ///< [m]
+  std::vector<double> vy_vlo;                  ///< [m/s]
+  std::vector<double> t_vlo;                   ///< [s]
+  std::vector<double> step_length;             ///< stance toe minus the previous VLO's [m]
+  std::vector<double> energy_error;            ///< largest |E(t) - E0| / E0 of the stride run
+  std::vector<double> t_end;                   ///< when the stride run ended [s]
+  std::vector<std::int32_t> integration_steps; ///< of both runs: RK4 steps, or CVODE steps
+  std::vector<std::int8_t> steps_survived;     ///< touchdowns in the survival test; -1 not tested
+  std::vector<Status> survival_status;
+};
+
+struct ScanOptions {
+  int threads = 0; ///< 0: OpenMP's default
+  /// Called from one thread now and then with the number of configurations done; returning
+  /// false cancels the scan (configurations not yet started stay `not_run`).
+  std::function<bool(std::int64_t done)> progress;
+};
+
+namespace detail {
+
+/// Records the VLOs of a stride run into a configuration's slots.
+struct VloRecorder {
+  double* y;
+  double* vy;
+  double* t;
+  double* step_length;
+
+  void on_event(const Walker&, const Event& e) {
+    if (e.kind != EventKind::vlo) return;
+    y[e.count] = e.state.y;
+    vy[e.count] = e.state.vy;
+    t[e.count] = e.t;
+    step_length[e.count - 1] = e.step_length;
+  }
+};
+
+#ifdef _OPENMP
+inline int omp_max_threads() { return omp_get_max_threads(); }
+inline int omp_thread() { return omp_get_thread_num(); }
+#else
+inline int omp_max_threads() { return 1; }
+inline int omp_thread() { return 0; }
+#endif
+
+inline WalkSettings walk_settings(const ScanSpec& spec, double alpha, double dt, Goal goal) {
+  return {spec.model, alpha, spec.rules, dt, spec.max_stride_time, goal};
+}
+
+} // namespace detail
+
+/// Makes the RK4 walkers of a scan. Another integrator's factory (the CVODE cross-check) returns
+/// its own walker type with the same interface: run(observer), run(), status(), strides(),
+/// steps(), time(), max_energy_error(), integration_steps().
+struct Rk4Walkers {
+  Walker operator()(const WalkSettings& settings, double energy, VloState start) const {
+    return Walker(settings, energy, start);
+  }
+};
+
+/// Runs configuration `n` (flat index) and writes its slots of `r`.
+template <class Walkers = Rk4Walkers>
+void run_configuration(const ScanSpec& spec, std::int64_t n, ScanResults& r, const Walkers& walkers = {}) {
+  const GridIndex g = spec.grid.unflat(n);
+  const double energy = spec.grid.energy.value(g.energy);
+  const double alpha = spec.grid.alpha.value(g.alpha);
+  const VloState start{spec.grid.y0(g.alpha, g.y0, spec.model.leg_length), 0.0};
+  const std::int64_t vlo = n * (r.strides + 1);
+  r.y_vlo[vlo] = start.y;
+  r.vy_vlo[vlo] = start.vy;
+  r.t_vlo[vlo] = 0.0;
+
+  auto walk = walkers(detail::walk_settings(spec, alpha, spec.dt, {spec.strides, 0}), energy, start);
+  detail::VloRecorder recorder{&r.y_vlo[vlo], &r.vy_vlo[vlo], &r.t_vlo[vlo], &r.step_length[n * r.strides]};
+  r.status[n] = walk.run(recorder);
+  r.strides_completed[n] = static_cast<std::int8_t>(walk.strides());
+  if (r.status[n] != Status::invalid_energy) r.energy_error[n] = walk.max_energy_error();
+  r.t_end[n] = walk.time();
+  std::int64_t steps = walk.integration_steps();
+
+  if (r.status[n] == Status::ok && spec.survival_steps > 0) {
+    auto survival = walkers(detail::walk_settings(spec, alpha, spec.survival_dt, {0, spec.survival_steps}),
+                            energy, start);
+    r.survival_status[n] = survival.run();
+    r.steps_survived[n] = static_cast<std::int8_t>(survival.steps());
+    steps += survival.integration_steps();
+  }
+  r.integration_steps[n] = static_cast<std::int32_t>(std::min<std::int64_t>(steps, INT32_MAX));
+}
+
+/// Runs configurations [begin, end) of `spec` into `r`; returns false if cancelled. `walkers` is
+/// called from several threads at once.
+template <class Walkers = Rk4Walkers>
+bool run_scan(const ScanSpec& spec, std::int64_t begin, std::int64_t end, ScanResults& r,
+              const ScanOptions& options = {}, const Walkers& walkers = {}) {
+  std::atomic<std::int64_t> done{0};
+  std::atomic<bool> cancelled{false};
+  const int threads = options.threads > 0 ? options.threads : detail::omp_max_threads();
+  // Dynamic scheduling in small chunks: a configuration that fails at once costs microseconds,
+  // one that walks its strides a thousand times more, and they cluster on the grid.
+#pragma omp parallel for schedule(dynamic, 16) num_threads(threads)
+  for (std::int64_t n = begin; n < end; ++n) {
+    if (cancelled.load(std::memory_order_relaxed)) continue;
+    run_configuration(spec, n, r, walkers);
+    const std::int64_t finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
+    if (options.progress && detail::omp_thread() == 0 && !options.progress(finished)) {
+      cancelled.store(true, std::memory_order_relaxed);
+    }
+  }
+  return !cancelled.load();
+}
+
+/// Counts over a scan's results, for its report.
+struct ScanSummary {
+  std::int64_t configurations = 0;
+  std::int64_t completed = 0;                                  ///< status ok: all strides walked
+  std::array<std::int64_t, kFileStatuses.size()> per_status{}; ///< in kFileStatuses order
+  std::vector<std::int64_t> survival;                          ///< [s]: configurations surviving s touchdowns
+  double max_energy_error_completed = 0.0;                     ///< over the runs that completed their strides
+  double max_energy_error = 0.0;                               ///< over all runs
+  std::int64_t integration_steps = 0;
+};
+
+inline ScanSummary summarize(const ScanSpec& spec, const ScanResults& r) {
+  ScanSummary s;
+  s.survival.assign(spec.survival_steps + 1, 0);
+  for (std::int64_t n = 0; n < r.size; ++n) {
+    if (r.status[n] == Status::not_run) {
+      ++s.per_status[0];
+      continue;
+    }
+    ++s.configurations;
+    ++s.per_status[static_cast<int>(r.status[n]) + 1];
+    s.integration_steps += r.integration_steps[n];
+    if (std::isfinite(r.energy_error[n]))
+      s.max_energy_error = std::max(s.max_energy_error, r.energy_error[n]);
+    if (r.status[n] != Status::ok) continue;
+    ++s.completed;
+    s.max_energy_error_completed = std::max(s.max_energy_error_completed, r.energy_error[n]);
+    if (r.steps_survived[n] >= 0) ++s.survival[r.steps_survived[n]];
+  }
+  return s;
+}
+
+} // namespace slipwalk

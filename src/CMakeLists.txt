@@ -1,0 +1,23 @@
+# Compiled parts that touch C libraries: HDF5 files, configuration files, provenance.
+
+set(revision_header ${CMAKE_CURRENT_BINARY_DIR}/generated/slipwalk_revision.hpp)
+add_custom_target(slipwalk_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${revision_header}
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/GitRevision.cmake
+  BYPRODUCTS ${revision_header}
+  COMMENT "Recording the git revision")
+
+add_library(slipwalk_io STATIC
+  config.cpp
+  h5.cpp
+  output_file.cpp
+  progress.cpp
+  provenance.cpp
+  scan_file.cpp)
+add_dependencies(slipwalk_io slipwalk_revision)
+target_include_directories(slipwalk_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS}
+                                        PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_definitions(slipwalk_io PUBLIC ${HDF5_DEFINITIONS})
+target_link_libraries(slipwalk_io PUBLIC slipwalk::core ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES}
+                                         CLI11::CLI11 PRIVATE tomlplusplus::tomlplusplus)
+slipwalk_target_flags(slipwalk_io)

@@ -1,0 +1,83 @@
+#pragma once
+/// \file
+/// Command-line pieces the apps share (CLI11): options that override a settings object only when
+/// given, so that the precedence defaults < config file < command line needs no bookkeeping,
+/// and the one-line error convention.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <slipwalk/model.hpp>
+
+namespace slipwalk {
+
+/// Options bound to fields of a Target, applied by apply() only where given on the command line.
+template <class Target>
+class Overrides {
+ public:
+  explicit Overrides(Target defaults = {}) : defaults_(std::move(defaults)) {}
+
+  /// `access(target)` returns a reference to the field the option sets; help shows its default.
+  template <class T, class Access>
+  CLI::Option* add(CLI::App& app, const std::string& flags, const std::string& help, Access access) {
+    auto value = std::make_shared<T>();
+    CLI::Option* option = app.add_option(flags, *value, help);
+    std::ostringstream shown;
+    shown << access(defaults_);
+    option->default_str(shown.str());
+    setters_.push_back([option, value, access](Target& t) {
+      if (option->count() > 0) access(t) = *value;
+    });
+    return option;
+  }
+
+  void apply(Target& target) const {
+    for (const auto& set : setters_) set(target);
+  }
+
+ private:
+  Target defaults_;
+  std::vector<std::function<void(Target&)>> setters_;
+};
+
+/// --mass, --leg-length, --stiffness, --gravity on the ModelParameters that `model` picks.
+template <class Target, class Model>
+void add_model_options(CLI::App& app, Overrides<Target>& o, Model model) {
+  o.template add<double>(app, "--mass", "point mass m [kg]",
+                         [model](Target& t) -> double& { return model(t).mass; });
+  o.template add<double>(app, "--leg-length", "leg rest length l0 [m]",
+                         [model](Target& t) -> double& { return model(t).leg_length; });
+  o.template add<double>(app, "--stiffness", "leg stiffness k [N/m]",
+                         [model](Target& t) -> double& { return model(t).stiffness; });
+  o.template add<double>(app, "--gravity", "gravity g [m/s^2]",
+                         [model](Target& t) -> double& { return model(t).gravity; });
+}
+
+/// Conventions every app shares; call before adding options. An option given twice takes its
+/// last value, so a script can append an override to a command line.
+inline void configure_app(CLI::App& app) {
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+}
+
+/// Parses argv; on a parse error prints "<program>: error: <what>" and returns its exit code,
+/// on --help prints the help and returns 0; returns -1 when the program should go on.
+inline int parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "%s: error: %s\n", app.get_name().c_str(), e.what());
+    return e.get_exit_code() != 0 ? e.get_exit_code() : 2;
+  }
+  return -1;
+}
+
+} // namespace slipwalk

@@ -1,0 +1,24 @@
+#pragma once
+/// \file
+/// Where a file came from: the program, its version and git revision, the command line, the time.
+#include <hdf5.h>
+
+#include <string>
+
+namespace slipwalk {
+
+struct Provenance {
+  std::string program;
+  std::string version;
+  std::string git_revision;
+  std::string command_line; ///< the arguments as given, shell-quoted where needed
+  std::string created_utc;  ///< ISO 8601
+};
+
+/// The provenance of this process, run as `argv`.
+Provenance make_provenance(const std::string& program, int argc, char** argv);
+
+/// Writes the provenance as attributes of `object` (a file's root).
+void write_provenance(hid_t object, const Provenance& p);
+
+} // namespace slipwalk

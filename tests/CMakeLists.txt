@@ -1,0 +1,29 @@
+# Catch2 tests under ctest: unit tests, numerical properties, regression, app tests.
+include(Catch)
+
+add_library(slipwalk_catch_main OBJECT main.cpp)
+target_link_libraries(slipwalk_catch_main PUBLIC Catch2::Catch2)
+
+# One executable per folder; every TEST_CASE becomes a ctest test named after it.
+function(slipwalk_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:slipwalk_catch_main>)
+  target_link_libraries(${name} PRIVATE Catch2::Catch2 slipwalk::core ${ARG_LIBRARIES})
+  slipwalk_target_flags(${name})
+  catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+endfunction()
+
+slipwalk_test(unit_tests SOURCES unit/grid.cpp unit/walker.cpp unit/config.cpp LIBRARIES slipwalk_io)
+slipwalk_test(numeric_tests SOURCES numeric/rk4_order.cpp numeric/event_location.cpp numeric/energy.cpp)
+
+slipwalk_test(regression_tests SOURCES regression/seed_subset.cpp)
+target_compile_definitions(regression_tests PRIVATE SLIPWALK_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+# Not a test: prints data/regression_seed_subset.csv (see its source).
+add_executable(make_regression_reference regression/make_reference.cpp)
+target_link_libraries(make_regression_reference PRIVATE slipwalk::core)
+slipwalk_target_flags(make_regression_reference)
+
+slipwalk_test(app_tests SOURCES apps/scan_grid_app.cpp LIBRARIES slipwalk_io)
+target_compile_definitions(app_tests PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE:scan_grid>")
+add_dependencies(app_tests scan_grid)

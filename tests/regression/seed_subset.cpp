@@ -1,0 +1,91 @@
+// A strided subset of the seed grid against the values a run stored in data/, and the scan's
+// independence of the thread count.
+#include <catch2/catch.hpp>
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "reference.hpp"
+
+using namespace slipwalk;
+
+namespace {
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream in(line);
+  for (std::string f; std::getline(in, f, ',');) fields.push_back(f);
+  return fields;
+}
+
+} // namespace
+
+TEST_CASE("A strided subset of the seed scan reproduces the stored reference", "[regression]") {
+  std::ifstream file(SLIPWALK_DATA_DIR "/regression_seed_subset.csv");
+  REQUIRE(file);
+  std::string line;
+  std::getline(file, line);
+  REQUIRE(line == regression::kHeader);
+
+  ScanSpec specs[2];
+  specs[1].rules = Rules::seed;
+  ScanResults results[2]{ScanResults(specs[0]), ScanResults(specs[1])};
+  int rows = 0;
+  int completed = 0;
+  while (std::getline(file, line)) {
+    const std::vector<std::string> want = split(line);
+    REQUIRE(want.size() == 15);
+    const int set = want[0] == "seed" ? 1 : 0;
+    const std::int64_t n = std::stoll(want[1]);
+    run_configuration(specs[set], n, results[set]);
+    const std::vector<std::string> got = split(regression::row(specs[set], results[set], n));
+    INFO("rules " << want[0] << ", configuration " << n);
+    // Outcomes exactly; numbers to 1e-12 (they match to the bit on x86-64 with this build's
+    // flags, the margin is for another libm's sin); the energy error to 1e-3 of itself.
+    for (int c : {2, 3, 13, 14}) CHECK(got[c] == want[c]);
+    for (int c = 4; c <= 12; ++c) {
+      if (want[c] == "nan") {
+        CHECK(got[c] == "nan");
+      } else if (c < 12) {
+        CHECK(std::stod(got[c]) == Approx(std::stod(want[c])).margin(1e-12));
+      } else {
+        CHECK(std::stod(got[c]) == Approx(std::stod(want[c])).epsilon(1e-3).margin(1e-16));
+      }
+    }
+    completed += want[2] == "0";
+    ++rows;
+  }
+  CHECK(rows == 2 * 310);
+  CHECK(completed > 100); // the subset exercises walking gaits, not only failures
+}
+
+TEST_CASE("Scan results are bitwise equal for 1 and 2 threads", "[regression][threads]") {
+  ScanSpec spec;
+  spec.grid.energy = {805.0, 835.0, 6};
+  spec.grid.alpha = {1.0, 1.3, 10};
+  spec.grid.y0_fraction = {0.0, 1.0, 6};
+  ScanResults one(spec);
+  ScanResults two(spec);
+  REQUIRE(run_scan(spec, 0, spec.grid.size(), one, {1, {}}));
+  REQUIRE(run_scan(spec, 0, spec.grid.size(), two, {2, {}}));
+  const auto same = [](const auto& a, const auto& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
+  };
+  CHECK(same(one.status, two.status));
+  CHECK(same(one.strides_completed, two.strides_completed));
+  CHECK(same(one.y_vlo, two.y_vlo));
+  CHECK(same(one.vy_vlo, two.vy_vlo));
+  CHECK(same(one.t_vlo, two.t_vlo));
+  CHECK(same(one.step_length, two.step_length));
+  CHECK(same(one.energy_error, two.energy_error));
+  CHECK(same(one.t_end, two.t_end));
+  CHECK(same(one.integration_steps, two.integration_steps));
+  CHECK(same(one.steps_survived, two.steps_survived));
+  CHECK(same(one.survival_status, two.survival_status));
+  const ScanSummary s = summarize(spec, one);
+  CHECK(s.completed > 0);
+  CHECK(s.completed < s.configurations);
+}

@@ -1,0 +1,56 @@
+// Experiment files: strict reading, errors with lines, and a canonical text that reads back exactly.
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "config.hpp"
+#include "error.hpp"
+
+using namespace slipwalk;
+
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_scan_config(text, "test.toml");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+} // namespace
+
+TEST_CASE("A configuration overrides only what it names", "[config]") {
+  const ScanSpec s =
+      parse_scan_config("rules = \"seed\"\ndt = 5e-4\n[model]\nmass = 70\n[energy]\ncount = 4\n", "t");
+  CHECK(s.rules == Rules::seed);
+  CHECK(s.dt == 5e-4);
+  CHECK(s.model.mass == 70.0);
+  CHECK(s.model.stiffness == 14000.0);
+  CHECK(s.grid.energy.count == 4);
+  CHECK(s.grid.energy.min == 800.0);
+}
+
+TEST_CASE("to_toml reads back to the same spec bit for bit", "[config]") {
+  ScanSpec s;
+  s.grid.alpha.min = 1.0 / 3.0;
+  s.model.gravity = 9.80665;
+  s.survival_steps = 7;
+  const ScanSpec back = parse_scan_config(to_toml(s), "t");
+  CHECK(back.grid.alpha.min == s.grid.alpha.min);
+  CHECK(back.grid.alpha.max == s.grid.alpha.max);
+  CHECK(back.model.gravity == s.model.gravity);
+  CHECK(back.survival_steps == 7);
+  CHECK(to_toml(back) == to_toml(s));
+}
+
+TEST_CASE("Configuration errors name the problem and its line", "[config]") {
+  CHECK(error_of("dt = 1e-3\nstrids = 2\n") == "test.toml:2: unknown key strids");
+  CHECK(error_of("[model]\nmas = 80\n") == "test.toml:2: unknown key model.mas");
+  CHECK(error_of("dt = \"fast\"\n") == "test.toml:1: dt must be a number");
+  CHECK(error_of("[energy]\ncount = 2.5\n") == "test.toml:2: energy.count must be an integer");
+  CHECK(error_of("rules = \"fancy\"\n") == "test.toml:1: unknown rule set 'fancy' (choose physical or seed)");
+  const std::string malformed = error_of("dt = 1e-3\n[model\nmass = 80\n");
+  CHECK(malformed.rfind("test.toml:2: malformed TOML", 0) == 0);
+}
