@@ -96,6 +96,21 @@ inline double mechanical_energy(const ModelParameters& p, const State<>& s) {
   return 0.5 * p.mass * (s.vx * s.vx + s.vy * s.vy) + p.mass * p.gravity * s.y;
 }
 
+/// Force of the ground on the mass through a leg with its toe at `toe` [m]: the ground reaction
+/// force [N], pushing along the leg, zero for a leg longer than l0. Horizontal is negative
+/// (braking) while the toe is ahead of the mass, positive (propulsion) behind it.
+struct GroundForce {
+  double horizontal; ///< [N]
+  double vertical;   ///< [N]
+};
+
+inline GroundForce ground_reaction(const ModelParameters& p, const State<>& s, double toe) {
+  const double d = s.x - toe;
+  const double length = std::sqrt(d * d + s.y * s.y);
+  const double force = detail::max_of(p.stiffness * (p.leg_length - length), 0.0);
+  return {force * d / length, force * s.y / length};
+}
+
 /// Potential energy [J] at a vertical leg orientation: gravity plus the vertical leg's spring.
 inline double vlo_potential(const ModelParameters& p, double height) {
   return p.mass * p.gravity * height + spring_energy(p, height);

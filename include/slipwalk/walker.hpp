@@ -207,6 +207,29 @@ class Walker {
   /// Total energy [J] of the current state.
   double energy() const { return total_energy(s_, evaluate(s_)); }
 
+  /// The current energy by kind [J]: kinetic, gravitational, and in the springs of the legs in
+  /// contact.
+  struct EnergyParts {
+    double kinetic;
+    double gravitational;
+    double spring;
+  };
+  EnergyParts energy_parts() const {
+    const ModelParameters& p = settings_.model;
+    const Evaluation e = evaluate(s_);
+    double spring = spring_energy(p, e.lead_length);
+    if (phase_ == Phase::double_support) spring += spring_energy(p, e.trail_length);
+    return {0.5 * p.mass * (s_.vx * s_.vx + s_.vy * s_.vy), p.mass * p.gravity * s_.y, spring};
+  }
+
+  /// Ground reaction forces [N] of the leading (stance) leg and of the trailing leg, which is
+  /// zero outside double support.
+  std::array<GroundForce, 2> ground_forces() const {
+    const GroundForce lead = ground_reaction(settings_.model, s_, lead_toe_);
+    if (phase_ != Phase::double_support) return {lead, GroundForce{0.0, 0.0}};
+    return {lead, ground_reaction(settings_.model, s_, trail_toe_)};
+  }
+
   /// Derivative and leg lengths at `s` with the current contacts.
   Evaluation evaluate(const State<>& s) const {
     // Every leg whose unloading is a located event goes unclipped (see leg_pull): under the
