@@ -107,13 +107,11 @@ Id Writer::create_dataset(const std::string& name, hid_t type, const std::vector
   Id dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "create dataset properties"), H5Pclose);
   // Chunks of whole trailing dimensions, as many leading rows as fit in about 1 MiB. An empty
   // variable (no fixed points found, say) cannot be chunked: it stays contiguous.
-  const bool empty = std::find(shape.begin(), shape.end(), hsize_t{0}) != shape.end();
-  std::size_t row_bytes = H5Tget_size(type);
-  for (std::size_t d = 1; d < shape.size(); ++d) row_bytes *= shape[d];
-  std::vector<hsize_t> chunk = shape;
-  chunk[0] = std::clamp<hsize_t>((1u << 20) / std::max<std::size_t>(row_bytes, 1), 1, shape[0]);
-  for (hsize_t& c : chunk) c = std::max<hsize_t>(c, 1);
-  if (!empty) {
+  if (std::find(shape.begin(), shape.end(), hsize_t{0}) == shape.end()) {
+    std::size_t row_bytes = H5Tget_size(type);
+    for (std::size_t d = 1; d < shape.size(); ++d) row_bytes *= shape[d];
+    std::vector<hsize_t> chunk = shape;
+    chunk[0] = std::clamp<hsize_t>((1u << 20) / row_bytes, 1, shape[0]);
     check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()), "chunk " + name);
     check(H5Pset_shuffle(dcpl.get()), "shuffle " + name);
     check(H5Pset_deflate(dcpl.get(), 4), "compress " + name);
