@@ -9,6 +9,7 @@ add_custom_target(slipwalk_revision
 
 add_library(slipwalk_io STATIC
   config.cpp
+  fixed_points_file.cpp
   h5.cpp
   output_file.cpp
   progress.cpp

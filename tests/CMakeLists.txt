@@ -14,7 +14,8 @@ function(slipwalk_test name)
 endfunction()
 
 slipwalk_test(unit_tests SOURCES unit/grid.cpp unit/walker.cpp unit/config.cpp LIBRARIES slipwalk_io)
-slipwalk_test(numeric_tests SOURCES numeric/rk4_order.cpp numeric/event_location.cpp numeric/energy.cpp)
+slipwalk_test(numeric_tests SOURCES numeric/rk4_order.cpp numeric/event_location.cpp numeric/energy.cpp
+                             numeric/stride_map.cpp)
 
 slipwalk_test(regression_tests SOURCES regression/seed_subset.cpp)
 target_compile_definitions(regression_tests PRIVATE SLIPWALK_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
@@ -24,6 +25,7 @@ add_executable(make_regression_reference regression/make_reference.cpp)
 target_link_libraries(make_regression_reference PRIVATE slipwalk::core)
 slipwalk_target_flags(make_regression_reference)
 
-slipwalk_test(app_tests SOURCES apps/scan_grid_app.cpp LIBRARIES slipwalk_io)
-target_compile_definitions(app_tests PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE:scan_grid>")
-add_dependencies(app_tests scan_grid)
+slipwalk_test(app_tests SOURCES apps/scan_grid_app.cpp apps/find_fixed_points_app.cpp LIBRARIES slipwalk_io)
+target_compile_definitions(app_tests PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE:scan_grid>"
+                                             SLIPWALK_FIND_FIXED_POINTS="$<TARGET_FILE:find_fixed_points>")
+add_dependencies(app_tests scan_grid find_fixed_points)

@@ -44,11 +44,7 @@ inline std::string validate(const ScanSpec& s) {
     if (a.max < a.min) return std::string(name) + " range is inverted (max < min)";
     return {};
   };
-  if (!positive(s.model.mass)) return "mass must be positive and finite";
-  if (!positive(s.model.stiffness)) return "stiffness must be positive and finite";
-  if (!positive(s.model.leg_length)) return "leg length must be positive and finite";
-  if (!(s.model.gravity >= 0.0 && std::isfinite(s.model.gravity)))
-    return "gravity must be non-negative and finite";
+  if (std::string problem = validate(s.model); !problem.empty()) return problem;
   for (const auto& [a, name] : {std::pair{&s.grid.energy, "energy"}, std::pair{&s.grid.alpha, "alpha"},
                                 std::pair{&s.grid.y0_fraction, "y0"}}) {
     if (std::string problem = axis(*a, name); !problem.empty()) return problem;
@@ -140,15 +136,6 @@ inline WalkSettings walk_settings(const ScanSpec& spec, double alpha, double dt,
 }
 
 } // namespace detail
-
-/// Makes the RK4 walkers of a scan. Another integrator's factory (the CVODE cross-check) returns
-/// its own walker type with the same interface: run(observer), run(), status(), strides(),
-/// steps(), time(), max_energy_error(), integration_steps().
-struct Rk4Walkers {
-  Walker operator()(const WalkSettings& settings, double energy, VloState start) const {
-    return Walker(settings, energy, start);
-  }
-};
 
 /// Runs configuration `n` (flat index) and writes its slots of `r`.
 template <class Walkers = Rk4Walkers>

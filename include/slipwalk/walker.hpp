@@ -470,4 +470,13 @@ class Walker {
   std::int64_t rk4_steps_ = 0;
 };
 
+/// Makes RK4 walkers, for the scan driver and the stride map. Another integrator's factory (the
+/// CVODE cross-check) returns its own walker type with the same interface: run(observer), run(), status(),
+/// strides(), steps(), time(), max_energy_error(), integration_steps().
+struct Rk4Walkers {
+  Walker operator()(const WalkSettings& settings, double energy, VloState start) const {
+    return Walker(settings, energy, start);
+  }
+};
+
 } // namespace slipwalk

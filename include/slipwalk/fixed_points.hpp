@@ -1,0 +1,193 @@
+#pragma once
+/// \file
+/// Where to look for fixed points of the stride map, and how to tell one gait from another.
+///
+/// From a scan: the seed's criterion picks configurations whose two strides nearly repeat
+/// (|dx2 - dx1|, |y1 - y0|, |y2 - y1| all below 1 mm); Newton refines each from its start
+/// (y0, 0). At one (E, alpha): symmetric gaits (vy* = 0) by bracketing y1 - y0 along vy = 0
+/// over y in (l0 sin(alpha), l0), asymmetric ones by Newton from a coarse grid of starts, and
+/// any guesses the user gives. Either way starts that reach the same gait are merged.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <slipwalk/scan.hpp>
+#include <slipwalk/stride_map.hpp>
+
+namespace slipwalk {
+
+/// The seed's tolerances: a configuration is a candidate when its first two strides repeat
+/// to within these.
+struct SeedCriterion {
+  double step_length = 1e-3; ///< on |dx2 - dx1| [m]
+  double height = 1e-3;      ///< on |y1 - y0| and |y2 - y1| [m]
+};
+
+/// Whether configuration n of a scan of at least two strides meets the criterion.
+inline bool meets_seed_criterion(const ScanResults& r, std::int64_t n, const SeedCriterion& c = {}) {
+  if (r.status[n] != Status::ok || r.strides < 2) return false;
+  const double* y = &r.y_vlo[n * (r.strides + 1)];
+  const double* dx = &r.step_length[n * r.strides];
+  return std::fabs(dx[1] - dx[0]) < c.step_length && std::fabs(y[1] - y[0]) < c.height &&
+         std::fabs(y[2] - y[1]) < c.height;
+}
+
+/// Two converged fixed points are the same gait when (E, alpha) are equal and z* agree to this.
+inline constexpr double kSameGait = 1e-7; ///< [m, m/s]
+
+inline bool same_gait(const FixedPoint& a, const FixedPoint& b) {
+  return a.energy == b.energy && a.alpha == b.alpha && std::fabs(a.z.y - b.z.y) < kSameGait &&
+         std::fabs(a.z.vy - b.z.vy) < kSameGait;
+}
+
+/// Refines each start (in parallel, OpenMP) and returns for each the index of its gait in
+/// `gaits` (appended in start order, so the result is the same for any thread count), or -1.
+template <class Walkers, class SettingsOf>
+std::vector<int> refine_and_merge(const std::vector<VloState>& starts, const std::vector<double>& energies,
+                                  SettingsOf settings_of, const NewtonOptions& newton, const Walkers& walkers,
+                                  std::vector<FixedPoint>& gaits) {
+  const auto n = static_cast<std::int64_t>(starts.size());
+  std::vector<FixedPoint> refined(n);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::int64_t i = 0; i < n; ++i) {
+    refined[i] = refine_fixed_point(settings_of(i), energies[i], starts[i], newton, walkers);
+  }
+  std::vector<int> which(n, -1);
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (!refined[i].converged) continue;
+    const auto same = std::find_if(gaits.begin(), gaits.end(),
+                                   [&](const FixedPoint& g) { return same_gait(g, refined[i]); });
+    which[i] = static_cast<int>(same - gaits.begin());
+    if (same == gaits.end()) gaits.push_back(refined[i]);
+  }
+  return which;
+}
+
+/// The fixed points a scan leads to.
+struct ScanFixedPoints {
+  std::vector<std::int64_t> candidates; ///< flat indices meeting the seed's criterion
+  std::vector<int> candidate_gait;      ///< per candidate: index into gaits, or -1
+  std::vector<FixedPoint> gaits;        ///< distinct fixed points
+};
+
+/// Applies the seed's criterion to a scan and refines each candidate from (y0, 0) with the
+/// map of `map` (its dt; model, rules and angle are the scan's).
+template <class Walkers = Rk4Walkers>
+ScanFixedPoints fixed_points_from_scan(const ScanSpec& spec, const ScanResults& r, double map_dt,
+                                       const NewtonOptions& newton = {}, const SeedCriterion& c = {},
+                                       const Walkers& walkers = {}) {
+  ScanFixedPoints out;
+  for (std::int64_t n = 0; n < r.size; ++n) {
+    if (meets_seed_criterion(r, n, c)) out.candidates.push_back(n);
+  }
+  std::vector<VloState> starts;
+  std::vector<double> energies;
+  std::vector<double> alphas;
+  for (std::int64_t n : out.candidates) {
+    const GridIndex g = spec.grid.unflat(n);
+    starts.push_back({r.y_vlo[n * (r.strides + 1)], 0.0});
+    energies.push_back(spec.grid.energy.value(g.energy));
+    alphas.push_back(spec.grid.alpha.value(g.alpha));
+  }
+  const auto settings_of = [&](std::int64_t i) {
+    return WalkSettings{spec.model, alphas[i], spec.rules, map_dt, spec.max_stride_time, {}};
+  };
+  out.candidate_gait = refine_and_merge(starts, energies, settings_of, newton, walkers, out.gaits);
+  return out;
+}
+
+/// Where point mode starts Newton at one (E, alpha).
+struct PointSearch {
+  int symmetric_samples = 200;   ///< y samples along vy = 0 for bracketing y1 - y0
+  int start_heights = 12;        ///< the coarse grid of starts: heights in (l0 sin(alpha), l0)
+  int start_velocities = 11;     ///< and vertical velocities in [-max_vy, max_vy]
+  double max_vy = 0.5;           ///< [m/s]
+  std::vector<VloState> guesses; ///< more starts
+};
+
+/// The lowest energy [J] at which some VLO height in [l0 sin(alpha), l0] can start at rest
+/// horizontally: below it there is no stride map at all.
+inline double minimum_vlo_energy(const ModelParameters& p, double alpha) {
+  const double low = p.leg_length * std::sin(alpha);
+  // The potential m g y + k (l0 - y)^2 / 2 is a parabola with its minimum at l0 - m g / k.
+  const double y = std::clamp(p.leg_length - p.mass * p.gravity / p.stiffness, low, p.leg_length);
+  return vlo_potential(p, y);
+}
+
+/// A problem with a point search at (energy [J], alpha [rad]) with `map` (its model and dt) and
+/// `newton`, in one line, or an empty string.
+inline std::string validate_point_search(const WalkSettings& map, double energy,
+                                         const NewtonOptions& newton) {
+  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (std::string problem = validate(map.model); !problem.empty()) return problem;
+  const double alpha = map.touchdown_angle;
+  if (!(alpha > 0.0 && alpha <= std::numbers::pi / 2)) return "alpha must lie in (0, pi/2] rad";
+  if (!std::isfinite(energy)) return "energy must be finite";
+  if (const double least = minimum_vlo_energy(map.model, alpha); energy < least) {
+    return "energy " + std::to_string(energy) + " J is below the potential energy of every VLO height in " +
+           "[l0 sin(alpha), l0] (at least " + std::to_string(least) + " J)";
+  }
+  if (!positive(map.dt)) return "map dt must be positive and finite";
+  if (!positive(newton.difference_step)) return "difference step must be positive and finite";
+  if (!positive(newton.tolerance)) return "tolerance must be positive and finite";
+  return {};
+}
+
+/// All fixed points found at energy `energy` [J] with `settings` (angle, model, rules, map dt).
+template <class Walkers = Rk4Walkers>
+std::vector<FixedPoint> fixed_points_at(const WalkSettings& settings, double energy,
+                                        const PointSearch& search = {}, const NewtonOptions& newton = {},
+                                        const Walkers& walkers = {}) {
+  const double l0 = settings.model.leg_length;
+  const double low = l0 * std::sin(settings.touchdown_angle);
+  std::vector<VloState> starts;
+
+  // Symmetric gaits: sign changes of g(y) = P_y(y, 0) - y between neighbouring samples whose
+  // strides both complete, each narrowed by Illinois on g while its strides keep completing.
+  const int n = search.symmetric_samples;
+  std::vector<double> ys(n);
+  std::vector<Stride> ps(n);
+#pragma omp parallel for schedule(dynamic, 4)
+  for (int i = 0; i < n; ++i) {
+    ys[i] = low + (i + 0.5) * (l0 - low) / n;
+    ps[i] = stride(settings, energy, {ys[i], 0.0}, walkers);
+  }
+  for (int i = 0; i + 1 < n; ++i) {
+    if (ps[i].status != Status::ok || ps[i + 1].status != Status::ok) continue;
+    const double ga = ps[i].next.y - ys[i];
+    const double gb = ps[i + 1].next.y - ys[i + 1];
+    if ((ga > 0.0) == (gb > 0.0)) continue;
+    bool defined = true;
+    const auto g = [&](double y) {
+      const Stride p = stride(settings, energy, {y, 0.0}, walkers);
+      defined = defined && p.status == Status::ok;
+      return defined ? (ga > 0.0 ? 1.0 : -1.0) * (p.next.y - y) : 0.0;
+    };
+    const double root = find_crossing(g, ys[i], std::fabs(ga), ys[i + 1], -std::fabs(gb));
+    starts.push_back({defined ? root : 0.5 * (ys[i] + ys[i + 1]), 0.0});
+  }
+  // Asymmetric gaits, and any others the bracketing missed.
+  for (int a = 0; a < search.start_heights; ++a) {
+    for (int b = 0; b < search.start_velocities; ++b) {
+      const double y = low + (a + 0.5) * (l0 - low) / search.start_heights;
+      const double vy = search.start_velocities == 1
+                            ? 0.0
+                            : -search.max_vy + 2.0 * search.max_vy * b / (search.start_velocities - 1);
+      starts.push_back({y, vy});
+    }
+  }
+  starts.insert(starts.end(), search.guesses.begin(), search.guesses.end());
+
+  std::vector<FixedPoint> gaits;
+  const std::vector<double> energies(starts.size(), energy);
+  refine_and_merge(
+      starts, energies, [&](std::int64_t) { return settings; }, newton, walkers, gaits);
+  std::sort(gaits.begin(), gaits.end(),
+            [](const FixedPoint& a, const FixedPoint& b) { return a.z.y < b.z.y; });
+  return gaits;
+}
+
+} // namespace slipwalk

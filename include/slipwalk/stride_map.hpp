@@ -1,0 +1,202 @@
+#pragma once
+/// \file
+/// The stride map and its fixed points: periodic gaits and their stability.
+///
+/// At fixed energy E, touchdown angle alpha and model parameters, a single-support VLO is fixed
+/// by z = (y, vy): x is the stance toe's and vx follows from the energy. The stride map P takes
+/// z to the next VLO's. A fixed point z* = P(z*) is a periodic gait; it is stable where both
+/// eigenvalues of the 2x2 Jacobian dP/dz at z* lie inside the unit circle. The seed's map
+/// covers two strides: its eigenvalues are the squares of these.
+///
+/// The Jacobian is the real derivative of the map (the seed's Eq. 10 is not): central
+/// differences of P with a step `h` chosen for the integrator's accuracy. With events located,
+/// P computed by RK4 is smooth in z up to jumps of the size of RK4's local error (where the
+/// number of steps between two events changes), so for dt = 1e-4 s differences with h in
+/// [1e-7, 1e-5] agree to about 1e-6; for the scan's dt = 1e-3 s the map is noisier by about
+/// 10^5 and h must grow to match.
+#include <Eigen/Dense>
+#include <array>
+#include <cmath>
+#include <complex>
+
+#include <slipwalk/walker.hpp>
+
+namespace slipwalk {
+
+/// One stride of the map: where it arrives and what it took.
+struct Stride {
+  Status status = Status::running; ///< ok when the next VLO was reached
+  VloState next;                   ///< z at the next VLO
+  double step_length = 0.0;        ///< [m]
+  double step_time = 0.0;          ///< VLO to VLO [s]
+};
+
+namespace detail {
+struct NextVlo {
+  Stride* out;
+  template <class AnyWalker>
+  void on_event(const AnyWalker&, const Event& e) {
+    if (e.kind != EventKind::vlo) return;
+    out->next = {e.state.y, e.state.vy};
+    out->step_length = e.step_length;
+    out->step_time = e.t;
+  }
+};
+} // namespace detail
+
+/// P(z): one stride from the VLO state `z` at energy `energy` [J]. Only `settings`' goal is
+/// ignored (it is one stride).
+template <class Walkers = Rk4Walkers>
+Stride stride(const WalkSettings& settings, double energy, VloState z, const Walkers& walkers = {}) {
+  WalkSettings one = settings;
+  one.goal = {1, 0};
+  Stride result;
+  detail::NextVlo observer{&result};
+  auto walker = walkers(one, energy, z);
+  result.status = walker.run(observer);
+  return result;
+}
+
+/// dP/dz at z by central differences with step h (in m for y, m/s for vy); `ok` is false where
+/// a stride of the stencil fails.
+struct StrideJacobian {
+  bool ok = false;
+  Eigen::Matrix2d matrix = Eigen::Matrix2d::Zero();
+};
+
+template <class Walkers = Rk4Walkers>
+StrideJacobian stride_jacobian(const WalkSettings& settings, double energy, VloState z, double h,
+                               const Walkers& walkers = {}) {
+  StrideJacobian j;
+  for (int column = 0; column < 2; ++column) {
+    VloState plus = z;
+    VloState minus = z;
+    (column == 0 ? plus.y : plus.vy) += h;
+    (column == 0 ? minus.y : minus.vy) -= h;
+    const Stride a = stride(settings, energy, plus, walkers);
+    const Stride b = stride(settings, energy, minus, walkers);
+    if (a.status != Status::ok || b.status != Status::ok) return j;
+    j.matrix(0, column) = (a.next.y - b.next.y) / (2.0 * h);
+    j.matrix(1, column) = (a.next.vy - b.next.vy) / (2.0 * h);
+  }
+  j.ok = true;
+  return j;
+}
+
+/// Eigenvalues and eigenvectors of a 2x2 Jacobian.
+struct Eigenpairs {
+  bool ok = false; ///< Eigen's solver reported success
+  std::array<std::complex<double>, 2> values{};
+  Eigen::Matrix2cd vectors = Eigen::Matrix2cd::Zero(); ///< columns
+  double max_modulus = 0.0;
+};
+
+inline Eigenpairs eigenpairs(const Eigen::Matrix2d& j) {
+  Eigenpairs e;
+  const Eigen::EigenSolver<Eigen::Matrix2d> solver(j);
+  if (solver.info() != Eigen::Success) return e;
+  e.ok = true;
+  e.values = {solver.eigenvalues()(0), solver.eigenvalues()(1)};
+  // Order by modulus, largest first, so the table's first column decides stability.
+  e.vectors = solver.eigenvectors();
+  if (std::abs(e.values[1]) > std::abs(e.values[0])) {
+    std::swap(e.values[0], e.values[1]);
+    e.vectors.col(0).swap(e.vectors.col(1));
+  }
+  e.max_modulus = std::abs(e.values[0]);
+  return e;
+}
+
+/// How Newton's method on P(z) - z runs.
+struct NewtonOptions {
+  double tolerance = 1e-10; ///< on max(|P_y - y| [m], |P_vy - vy| [m/s])
+  int max_iterations = 30;
+  double max_step = 0.05;        ///< bound on a step's largest component [m, m/s]
+  double difference_step = 1e-6; ///< h of the Jacobian [m, m/s]
+};
+
+/// A periodic gait, or the record of a search that did not find one.
+struct FixedPoint {
+  bool converged = false;
+  Status status = Status::running; ///< of the last stride tried, when not converged
+  double energy = 0.0;             ///< [J]
+  double alpha = 0.0;              ///< [rad]
+  VloState z;                      ///< z* [m, m/s]
+  double vx = 0.0;                 ///< at the VLO [m/s]
+  Eigen::Matrix2d jacobian = Eigen::Matrix2d::Zero();
+  Eigenpairs eig;
+  bool stable = false;      ///< both eigenvalues inside the unit circle
+  double step_length = 0.0; ///< [m]
+  double step_time = 0.0;   ///< [s]
+  double speed = 0.0;       ///< mean forward speed, step_length / step_time [m/s]
+  int iterations = 0;       ///< Newton iterations
+  double residual = 0.0;    ///< max |P(z*) - z*| [m, m/s]
+};
+
+namespace detail {
+inline double residual_of(const Stride& p, VloState z) {
+  return std::max(std::fabs(p.next.y - z.y), std::fabs(p.next.vy - z.vy));
+}
+} // namespace detail
+
+/// Newton's method on F(z) = P(z) - z from `start`, with steps bounded by `max_step` and
+/// halved until the residual falls (or a stride of the trial point succeeds at all): the map
+/// is only defined where a stride completes, so a full step can leave its domain. vy is free,
+/// so asymmetric gaits (vy* != 0) are found as well as symmetric ones.
+template <class Walkers = Rk4Walkers>
+FixedPoint refine_fixed_point(const WalkSettings& settings, double energy, VloState start,
+                              const NewtonOptions& options = {}, const Walkers& walkers = {}) {
+  FixedPoint fp;
+  fp.energy = energy;
+  fp.alpha = settings.touchdown_angle;
+  VloState z = start;
+  Stride p = stride(settings, energy, z, walkers);
+  fp.status = p.status;
+  if (p.status != Status::ok) return fp;
+  double residual = detail::residual_of(p, z);
+  int iteration = 0;
+  for (; residual >= options.tolerance && iteration < options.max_iterations; ++iteration) {
+    const StrideJacobian j = stride_jacobian(settings, energy, z, options.difference_step, walkers);
+    if (!j.ok) return fp;
+    const Eigen::Matrix2d a = j.matrix - Eigen::Matrix2d::Identity();
+    const Eigen::Vector2d f(p.next.y - z.y, p.next.vy - z.vy);
+    if (std::fabs(a.determinant()) < 1e-14) return fp; // an eigenvalue at 1: no isolated gait
+    Eigen::Vector2d step = -a.partialPivLu().solve(f);
+    const double largest = step.cwiseAbs().maxCoeff();
+    if (largest > options.max_step) step *= options.max_step / largest;
+    bool accepted = false;
+    for (int halving = 0; halving < 12 && !accepted; ++halving, step *= 0.5) {
+      const VloState trial{z.y + step(0), z.vy + step(1)};
+      const Stride q = stride(settings, energy, trial, walkers);
+      if (q.status != Status::ok) continue;
+      const double r = detail::residual_of(q, trial);
+      if (r < residual) {
+        z = trial;
+        p = q;
+        residual = r;
+        accepted = true;
+      }
+    }
+    if (!accepted) break;
+  }
+  fp.iterations = iteration;
+  fp.residual = residual;
+  fp.z = z;
+  if (residual >= options.tolerance) return fp;
+
+  const StrideJacobian j = stride_jacobian(settings, energy, z, options.difference_step, walkers);
+  if (!j.ok) return fp;
+  fp.jacobian = j.matrix;
+  fp.eig = eigenpairs(j.matrix);
+  if (!fp.eig.ok) return fp;
+  fp.converged = true;
+  fp.status = Status::ok;
+  fp.stable = fp.eig.max_modulus < 1.0;
+  fp.step_length = p.step_length;
+  fp.step_time = p.step_time;
+  fp.speed = p.step_length / p.step_time;
+  fp.vx = std::sqrt(vlo_horizontal_speed_squared(settings.model, energy, z.y, z.vy));
+  return fp;
+}
+
+} // namespace slipwalk

@@ -1,0 +1,131 @@
+// The stride map's fixed points: the defining identities, the Jacobian's independence of its
+// difference step, and the dynamics near a stable gait.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <vector>
+
+#include <slipwalk/fixed_points.hpp>
+
+using namespace slipwalk;
+
+namespace {
+
+// A stable gait of the seed grid (E = 807 J, alpha_17 = 1.29852 rad, y* near 0.968) and an
+// (E, alpha) with an asymmetric one (812 J, alpha_14).
+const Grid kGrid;
+
+WalkSettings map_at(int alpha_index) {
+  WalkSettings s;
+  s.touchdown_angle = kGrid.alpha.value(alpha_index);
+  s.dt = 1e-4;
+  return s;
+}
+
+const FixedPoint& stable_gait() {
+  static const FixedPoint fp = refine_fixed_point(map_at(17), 807.0, {0.968, 0.0});
+  return fp;
+}
+
+double distance(VloState a, VloState b) { return std::hypot(a.y - b.y, a.vy - b.vy); }
+
+} // namespace
+
+TEST_CASE("A refined fixed point satisfies P(z*) = z* to 1e-10", "[numeric][fixed_points]") {
+  const FixedPoint& fp = stable_gait();
+  REQUIRE(fp.converged);
+  const Stride p = stride(map_at(17), 807.0, fp.z);
+  REQUIRE(p.status == Status::ok);
+  CHECK(std::fabs(p.next.y - fp.z.y) < 1e-10);
+  CHECK(std::fabs(p.next.vy - fp.z.vy) < 1e-10);
+  CHECK(fp.residual < 1e-10);
+  CHECK(fp.stable);
+  CHECK(fp.eig.max_modulus < 1.0);
+  CHECK(fp.speed == Approx(fp.step_length / fp.step_time));
+}
+
+TEST_CASE("The eigenpairs satisfy J v = lambda v", "[numeric][fixed_points]") {
+  const FixedPoint& fp = stable_gait();
+  REQUIRE(fp.eig.ok);
+  const Eigen::Matrix2cd j = fp.jacobian.cast<std::complex<double>>();
+  for (int i = 0; i < 2; ++i) {
+    const Eigen::Vector2cd v = fp.eig.vectors.col(i);
+    CHECK((j * v - fp.eig.values[i] * v).norm() < 1e-12 * v.norm() * (1.0 + j.norm()));
+  }
+  CHECK(std::abs(fp.eig.values[0] * fp.eig.values[1] - fp.jacobian.determinant()) < 1e-12);
+}
+
+TEST_CASE("The eigenvalues do not move when the difference step changes tenfold", "[numeric][fixed_points]") {
+  const FixedPoint& fp = stable_gait();
+  const Eigenpairs coarse = eigenpairs(stride_jacobian(map_at(17), 807.0, fp.z, 1e-5).matrix);
+  const Eigenpairs fine = eigenpairs(stride_jacobian(map_at(17), 807.0, fp.z, 1e-6).matrix);
+  for (int i = 0; i < 2; ++i) {
+    INFO("h = 1e-5: " << coarse.values[i] << ", h = 1e-6: " << fine.values[i]);
+    CHECK(std::abs(coarse.values[i] - fine.values[i]) < 1e-5);
+  }
+}
+
+TEST_CASE("Near a stable gait a walk approaches it at the rate of the largest eigenvalue modulus",
+          "[numeric][fixed_points]") {
+  const FixedPoint& fp = stable_gait();
+  REQUIRE(fp.stable);
+  // One walk of 24 strides from a VLO 1 mm above the gait's, recording each VLO.
+  WalkSettings settings = map_at(17);
+  settings.goal.strides = 24;
+  struct Vlos {
+    std::vector<VloState> z;
+    void on_event(const Walker&, const Event& e) {
+      if (e.kind == EventKind::vlo) z.push_back({e.state.y, e.state.vy});
+    }
+  } vlos;
+  Walker walker(settings, 807.0, {fp.z.y + 1e-3, fp.z.vy});
+  REQUIRE(walker.run(vlos) == Status::ok);
+  // log |z_n - z*| against n: least squares over strides 4..24, slope = log of the rate.
+  double sn = 0, sl = 0, snn = 0, snl = 0;
+  int count = 0;
+  for (std::size_t n = 4; n <= vlos.z.size(); ++n) {
+    const double l = std::log(distance(vlos.z[n - 1], fp.z));
+    sn += n;
+    sl += l;
+    snn += double(n) * n;
+    snl += n * l;
+    ++count;
+  }
+  const double rate = std::exp((count * snl - sn * sl) / (count * snn - sn * sn));
+  INFO("observed contraction per stride " << rate << ", largest |lambda| " << fp.eig.max_modulus);
+  CHECK(rate == Approx(fp.eig.max_modulus).margin(0.03));
+  CHECK(distance(vlos.z.back(), fp.z) < 0.05 * 1e-3);
+}
+
+TEST_CASE("Point mode finds symmetric and asymmetric gaits, each a fixed point", "[numeric][fixed_points]") {
+  const WalkSettings settings = map_at(14);
+  const std::vector<FixedPoint> gaits = fixed_points_at(settings, 812.0);
+  REQUIRE(gaits.size() >= 2);
+  int asymmetric = 0;
+  for (const FixedPoint& g : gaits) {
+    const Stride p = stride(settings, 812.0, g.z);
+    CHECK(distance(p.next, g.z) < 2e-10);
+    asymmetric += std::fabs(g.z.vy) > 1e-3;
+  }
+  CHECK(asymmetric >= 1);
+  for (std::size_t i = 1; i < gaits.size(); ++i) CHECK(!same_gait(gaits[i - 1], gaits[i]));
+}
+
+TEST_CASE("A fixed point found in point mode is found from a scan with a nearby configuration",
+          "[numeric][fixed_points]") {
+  const FixedPoint& fp = stable_gait();
+  const std::vector<FixedPoint> at_point = fixed_points_at(map_at(17), 807.0);
+  const auto same_z = [&](const FixedPoint& g) { return distance(g.z, fp.z) < 1e-8; };
+  REQUIRE(std::count_if(at_point.begin(), at_point.end(), same_z) == 1);
+
+  ScanSpec spec;
+  spec.grid.energy = {807.0, 808.0, 1};
+  spec.grid.alpha = {kGrid.alpha.value(17), kGrid.alpha.value(18), 1};
+  spec.grid.y0_fraction = {0.0, 0.4, 40}; // y* is at a fraction 0.14 of [l0 sin(alpha), l0]
+  spec.survival_steps = 0;
+  ScanResults r(spec);
+  REQUIRE(run_scan(spec, 0, spec.grid.size(), r));
+  const ScanFixedPoints from_scan = fixed_points_from_scan(spec, r, 1e-4);
+  CHECK(!from_scan.candidates.empty());
+  CHECK(std::count_if(from_scan.gaits.begin(), from_scan.gaits.end(), same_z) == 1);
+}
