@@ -13,10 +13,10 @@ function(slipwalk_target_flags target)
   endif()
   if(SLIPWALK_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
-    # GCC 12's own AVX-512 intrinsics (_mm512_extractf64x4_pd, inlined from Eigen) trip its
-    # -Wmaybe-uninitialized: GCC bug 105593, fixed in GCC 13.
+    # GCC 12's own AVX-512 intrinsics (_mm512_undefined_pd and the extracts built on it,
+    # inlined from Eigen) trip its -W(maybe-)uninitialized: GCC bug 105593, fixed in GCC 13.
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized)
     endif()
   endif()
 endfunction()

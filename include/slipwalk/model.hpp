@@ -16,8 +16,11 @@
 /// functions here are templates on the number type so that one definition serves the scalar
 /// walker and the lockstep batch of the scan (where T is a pack of lanes); both then perform the
 /// same IEEE operations in the same order and give bit-identical results.
+#include <algorithm>
 #include <cmath>
 #include <string>
+
+#include <slipwalk/detail/inline.hpp>
 
 namespace slipwalk {
 
@@ -49,19 +52,14 @@ struct State {
 };
 
 template <class T>
-State<T> operator+(const State<T>& a, const State<T>& b) {
+SLIPWALK_INLINE State<T> operator+(const State<T>& a, const State<T>& b) {
   return {a.x + b.x, a.y + b.y, a.vx + b.vx, a.vy + b.vy};
 }
 
 template <class T>
-State<T> operator*(double h, const State<T>& a) {
+SLIPWALK_INLINE State<T> operator*(double h, const State<T>& a) {
   return {h * a.x, h * a.y, h * a.vx, h * a.vy};
 }
-
-namespace detail {
-inline double sqrt_of(double v) { return std::sqrt(v); }
-inline double max_of(double a, double b) { return a > b ? a : b; }
-} // namespace detail
 
 /// Constants of the right-hand side, derived once from ModelParameters.
 struct LegConstants {
@@ -87,13 +85,13 @@ struct LegPull {
 /// stretched leg, and a smooth right-hand side there keeps that step's interpolant, and so
 /// the located root, accurate to O(dt^4). Clipped, the kink would cost it two orders.
 template <class T, class Toe>
-LegPull<T> leg_pull(const State<T>& s, const Toe& toe, const LegConstants& c, bool clip) {
-  using detail::max_of;
-  using detail::sqrt_of;
+SLIPWALK_INLINE LegPull<T> leg_pull(const State<T>& s, const Toe& toe, const LegConstants& c, bool clip) {
+  using std::max; // for packs of lanes, argument-dependent lookup finds their own sqrt and max
+  using std::sqrt;
   const T d = s.x - toe;
-  const T length = sqrt_of(d * d + s.y * s.y);
+  const T length = sqrt(d * d + s.y * s.y);
   T per_length = c.stiffness_per_mass * (c.rest_length / length - 1.0);
-  if (clip) per_length = max_of(per_length, 0.0);
+  if (clip) per_length = max(per_length, T(0.0));
   return {per_length * d, per_length * s.y, length};
 }
 
@@ -118,7 +116,7 @@ struct GroundForce {
 inline GroundForce ground_reaction(const ModelParameters& p, const State<>& s, double toe) {
   const double d = s.x - toe;
   const double length = std::sqrt(d * d + s.y * s.y);
-  const double force = detail::max_of(p.stiffness * (p.leg_length - length), 0.0);
+  const double force = std::max(p.stiffness * (p.leg_length - length), 0.0);
   return {force * d / length, force * s.y / length};
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 /// \file
 /// The classical fourth-order Runge-Kutta step, generic in the state type.
+#include <slipwalk/detail/inline.hpp>
 
 namespace slipwalk {
 
@@ -11,7 +12,7 @@ namespace slipwalk {
 /// plus the one the caller makes at the step's end. S needs `S + S` and `double * S`; the order
 /// of operations is fixed, so a scalar state and a pack of lanes round identically.
 template <class System, class S>
-S rk4_step(System&& f, const S& s, const S& k1, double h) {
+SLIPWALK_INLINE S rk4_step(System&& f, const S& s, const S& k1, double h) {
   const double half = 0.5 * h;
   const S k2 = f(s + half * k1);
   const S k3 = f(s + half * k2);

@@ -10,7 +10,9 @@
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -19,6 +21,7 @@
 #endif
 
 #include <slipwalk/grid.hpp>
+#include <slipwalk/lockstep.hpp>
 #include <slipwalk/walker.hpp>
 
 namespace slipwalk {
@@ -137,56 +140,168 @@ inline WalkSettings walk_settings(const ScanSpec& spec, double alpha, double dt,
 
 } // namespace detail
 
-/// Runs configuration `n` (flat index) and writes its slots of `r`.
-template <class Walkers = Rk4Walkers>
-void run_configuration(const ScanSpec& spec, std::int64_t n, ScanResults& r, const Walkers& walkers = {}) {
+namespace detail {
+
+/// Configuration n's start and the settings of its two runs; writes the start's VLO slot.
+struct Configuration {
+  double energy;
+  VloState start;
+  WalkSettings strides;
+  WalkSettings survival;
+};
+
+inline Configuration configuration(const ScanSpec& spec, std::int64_t n, ScanResults& r) {
   const GridIndex g = spec.grid.unflat(n);
-  const double energy = spec.grid.energy.value(g.energy);
   const double alpha = spec.grid.alpha.value(g.alpha);
   const VloState start{spec.grid.y0(g.alpha, g.y0, spec.model.leg_length), 0.0};
   const std::int64_t vlo = n * (r.strides + 1);
   r.y_vlo[vlo] = start.y;
   r.vy_vlo[vlo] = start.vy;
   r.t_vlo[vlo] = 0.0;
+  return {spec.grid.energy.value(g.energy), start, walk_settings(spec, alpha, spec.dt, {spec.strides, 0}),
+          walk_settings(spec, alpha, spec.survival_dt, {0, spec.survival_steps})};
+}
 
-  auto walk = walkers(detail::walk_settings(spec, alpha, spec.dt, {spec.strides, 0}), energy, start);
-  detail::VloRecorder recorder{&r.y_vlo[vlo], &r.vy_vlo[vlo], &r.t_vlo[vlo], &r.step_length[n * r.strides]};
-  r.status[n] = walk.run(recorder);
+inline VloRecorder vlo_recorder(std::int64_t n, ScanResults& r) {
+  const std::int64_t vlo = n * (r.strides + 1);
+  return {&r.y_vlo[vlo], &r.vy_vlo[vlo], &r.t_vlo[vlo], &r.step_length[n * r.strides]};
+}
+
+inline std::int32_t saturated(std::int64_t steps) {
+  return static_cast<std::int32_t>(std::min<std::int64_t>(steps, INT32_MAX));
+}
+
+template <class AnyWalker>
+void record_strides(const AnyWalker& walk, std::int64_t n, ScanResults& r) {
+  r.status[n] = walk.status();
   r.strides_completed[n] = static_cast<std::int8_t>(walk.strides());
   if (r.status[n] != Status::invalid_energy) r.energy_error[n] = walk.max_energy_error();
   r.t_end[n] = walk.time();
-  std::int64_t steps = walk.integration_steps();
+  r.integration_steps[n] = saturated(walk.integration_steps());
+}
 
-  if (r.status[n] == Status::ok && spec.survival_steps > 0) {
-    auto survival = walkers(detail::walk_settings(spec, alpha, spec.survival_dt, {0, spec.survival_steps}),
-                            energy, start);
-    r.survival_status[n] = survival.run();
-    r.steps_survived[n] = static_cast<std::int8_t>(survival.steps());
-    steps += survival.integration_steps();
+template <class AnyWalker>
+void record_survival(const AnyWalker& walk, std::int64_t n, ScanResults& r) {
+  r.survival_status[n] = walk.status();
+  r.steps_survived[n] = static_cast<std::int8_t>(walk.steps());
+  r.integration_steps[n] = saturated(r.integration_steps[n] + walk.integration_steps());
+}
+
+inline bool tests_survival(const ScanSpec& spec, const ScanResults& r, std::int64_t n) {
+  return r.status[n] == Status::ok && spec.survival_steps > 0;
+}
+
+/// Lanes of the lockstep batch. Measured on AVX-512 (Sapphire Rapids), ns per RK4 step in the
+/// same run: 4 lanes 18.5, 8 lanes 27, 16 lanes 75 (a step's 16-lane packs no longer fit the
+/// registers), one walker alone 52. The square root and the division dominate; four lanes in a
+/// 256-bit register keep them busy with the fewest lanes left waiting for a double-support lane.
+inline constexpr int kLanes = 4;
+
+struct StrideJob {
+  Walker walker;
+  VloRecorder observer;
+  std::int64_t n;
+};
+
+struct SurvivalJob {
+  Walker walker;
+  NoObserver observer;
+  std::int64_t n;
+};
+
+/// run_scan with RK4 walkers: each thread runs lockstep batches, first of stride runs, then of
+/// the survival tests of the configurations that completed them. Configurations go to lanes in
+/// whatever order the threads take them; each one's results do not depend on it.
+inline bool run_scan_lockstep(const ScanSpec& spec, std::int64_t begin, std::int64_t end, ScanResults& r,
+                              const ScanOptions& options, int threads) {
+  std::atomic<std::int64_t> next_stride{begin};
+  std::atomic<std::int64_t> next_survival{begin};
+  std::atomic<std::int64_t> done{0};
+  std::atomic<bool> cancelled{false};
+  // A configuration is done when its last run has ended.
+  const auto finished = [&] {
+    const std::int64_t count = done.fetch_add(1, std::memory_order_relaxed) + 1;
+    if (options.progress && omp_thread() == 0 && !options.progress(count)) cancelled = true;
+  };
+#pragma omp parallel num_threads(threads)
+  {
+    Lockstep<kLanes, StrideJob>::run(
+        [&](std::optional<StrideJob>& job) {
+          const std::int64_t n = next_stride.fetch_add(1, std::memory_order_relaxed);
+          if (n >= end || cancelled.load(std::memory_order_relaxed)) return false;
+          const Configuration c = configuration(spec, n, r);
+          job.emplace(Walker(c.strides, c.energy, c.start), vlo_recorder(n, r), n);
+          return true;
+        },
+        [&](StrideJob& job) {
+          record_strides(job.walker, job.n, r);
+          if (!tests_survival(spec, r, job.n)) finished();
+        });
+#pragma omp barrier
+    Lockstep<kLanes, SurvivalJob>::run(
+        [&](std::optional<SurvivalJob>& job) {
+          std::int64_t n = next_survival.fetch_add(1, std::memory_order_relaxed);
+          while (n < end && !tests_survival(spec, r, n))
+            n = next_survival.fetch_add(1, std::memory_order_relaxed);
+          if (n >= end || cancelled.load(std::memory_order_relaxed)) return false;
+          const GridIndex g = spec.grid.unflat(n);
+          const WalkSettings survival =
+              walk_settings(spec, spec.grid.alpha.value(g.alpha), spec.survival_dt, {0, spec.survival_steps});
+          const VloState start{r.y_vlo[n * (r.strides + 1)], 0.0};
+          job.emplace(Walker(survival, spec.grid.energy.value(g.energy), start), NoObserver{}, n);
+          return true;
+        },
+        [&](SurvivalJob& job) {
+          record_survival(job.walker, job.n, r);
+          finished();
+        });
   }
-  r.integration_steps[n] = static_cast<std::int32_t>(std::min<std::int64_t>(steps, INT32_MAX));
+  return !cancelled.load();
+}
+
+} // namespace detail
+
+/// Runs configuration `n` (flat index) and writes its slots of `r`: the reference that the
+/// lockstep path of run_scan reproduces bit for bit.
+template <class Walkers = Rk4Walkers>
+void run_configuration(const ScanSpec& spec, std::int64_t n, ScanResults& r, const Walkers& walkers = {}) {
+  const detail::Configuration c = detail::configuration(spec, n, r);
+  auto walk = walkers(c.strides, c.energy, c.start);
+  detail::VloRecorder recorder = detail::vlo_recorder(n, r);
+  walk.run(recorder);
+  detail::record_strides(walk, n, r);
+  if (detail::tests_survival(spec, r, n)) {
+    auto survival = walkers(c.survival, c.energy, c.start);
+    survival.run();
+    detail::record_survival(survival, n, r);
+  }
 }
 
 /// Runs configurations [begin, end) of `spec` into `r`; returns false if cancelled. `walkers` is
-/// called from several threads at once.
+/// called from several threads at once. RK4 walkers run in lockstep batches (lockstep.hpp);
+/// others one configuration at a time.
 template <class Walkers = Rk4Walkers>
 bool run_scan(const ScanSpec& spec, std::int64_t begin, std::int64_t end, ScanResults& r,
               const ScanOptions& options = {}, const Walkers& walkers = {}) {
-  std::atomic<std::int64_t> done{0};
-  std::atomic<bool> cancelled{false};
   const int threads = options.threads > 0 ? options.threads : detail::omp_max_threads();
-  // Dynamic scheduling in small chunks: a configuration that fails at once costs microseconds,
-  // one that walks its strides a thousand times more, and they cluster on the grid.
+  if constexpr (std::is_same_v<Walkers, Rk4Walkers>) {
+    return detail::run_scan_lockstep(spec, begin, end, r, options, threads);
+  } else {
+    std::atomic<std::int64_t> done{0};
+    std::atomic<bool> cancelled{false};
+    // Dynamic scheduling in small chunks: a configuration that fails at once costs microseconds,
+    // one that walks its strides a thousand times more, and they cluster on the grid.
 #pragma omp parallel for schedule(dynamic, 16) num_threads(threads)
-  for (std::int64_t n = begin; n < end; ++n) {
-    if (cancelled.load(std::memory_order_relaxed)) continue;
-    run_configuration(spec, n, r, walkers);
-    const std::int64_t finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
-    if (options.progress && detail::omp_thread() == 0 && !options.progress(finished)) {
-      cancelled.store(true, std::memory_order_relaxed);
+    for (std::int64_t n = begin; n < end; ++n) {
+      if (cancelled.load(std::memory_order_relaxed)) continue;
+      run_configuration(spec, n, r, walkers);
+      const std::int64_t finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
+      if (options.progress && detail::omp_thread() == 0 && !options.progress(finished)) {
+        cancelled.store(true, std::memory_order_relaxed);
+      }
     }
+    return !cancelled.load();
   }
-  return !cancelled.load();
 }
 
 /// Counts over a scan's results, for its report.

@@ -168,10 +168,17 @@ class Walker {
     if (vx2 < 0.0) status_ = Status::invalid_energy;
   }
 
+  /// Begins the run: the start event and the start's entry checks (which may end it at once).
+  /// run() and step() call it if the caller has not.
+  template <class Observer>
+  void start(Observer& observer) {
+    if (!started_) begin(observer);
+  }
+
   /// Runs until the goal, a failure or a timeout; returns the final status.
   template <class Observer>
   Status run(Observer& observer) {
-    if (!started_) begin(observer);
+    start(observer);
     while (status_ == Status::running) step(observer);
     return status_;
   }
@@ -184,7 +191,7 @@ class Walker {
   /// One RK4 step, cut short at the first event in it. Does nothing once the run has ended.
   template <class Observer>
   void step(Observer& observer) {
-    if (!started_) begin(observer);
+    start(observer);
     if (status_ != Status::running) return;
     const State<> end = rk4_step(derivative_fn(), s_, f_, settings_.dt);
     finish_step(end, evaluate(end), observer);
@@ -231,7 +238,7 @@ class Walker {
   }
 
   /// Derivative and leg lengths at `s` with the current contacts.
-  Evaluation evaluate(const State<>& s) const {
+  SLIPWALK_INLINE Evaluation evaluate(const State<>& s) const {
     // Every leg whose unloading is a located event goes unclipped (see leg_pull): under the
     // physical rules both legs, under the seed's the trailing one (its take-off).
     const LegPull<double> lead = leg_pull(s, lead_toe_, legs_, settings_.rules == Rules::seed);
@@ -299,6 +306,11 @@ class Walker {
   }
 
  private:
+  // The lockstep batch keeps the hot part of a walker's state in its lanes and hands a lane back
+  // to the walker's own finish_step for every step with an event.
+  template <int Lanes, class Job>
+  friend class Lockstep;
+
   struct ActiveGuards {
     std::array<Guard, 6> guards;
     int count;

@@ -89,3 +89,33 @@ TEST_CASE("Scan results are bitwise equal for 1 and 2 threads", "[regression][th
   CHECK(s.completed > 0);
   CHECK(s.completed < s.configurations);
 }
+
+TEST_CASE("The lockstep batch of run_scan reproduces single runs bit for bit", "[regression][lockstep]") {
+  for (Rules rules : {Rules::physical, Rules::seed}) {
+    ScanSpec spec;
+    spec.rules = rules;
+    spec.grid.energy = {800.0, 840.0, 10}; // every fourth energy of the seed grid, all of the rest
+    ScanResults batch(spec);
+    ScanResults single(spec);
+    REQUIRE(run_scan(spec, 0, spec.grid.size(), batch));
+    for (std::int64_t n = 0; n < spec.grid.size(); ++n) run_configuration(spec, n, single);
+    INFO("rules " << rules_name(rules));
+    const auto same = [](const auto& a, const auto& b) {
+      return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
+    };
+    CHECK(same(batch.status, single.status));
+    CHECK(same(batch.strides_completed, single.strides_completed));
+    CHECK(same(batch.y_vlo, single.y_vlo));
+    CHECK(same(batch.vy_vlo, single.vy_vlo));
+    CHECK(same(batch.t_vlo, single.t_vlo));
+    CHECK(same(batch.step_length, single.step_length));
+    CHECK(same(batch.energy_error, single.energy_error));
+    CHECK(same(batch.t_end, single.t_end));
+    CHECK(same(batch.integration_steps, single.integration_steps));
+    CHECK(same(batch.steps_survived, single.steps_survived));
+    CHECK(same(batch.survival_status, single.survival_status));
+    const ScanSummary s = summarize(spec, batch);
+    CHECK(s.completed > 1000); // walking gaits, failures of every kind, events in every phase
+    CHECK(s.survival.back() > 100);
+  }
+}
