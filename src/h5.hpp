@@ -5,6 +5,7 @@
 /// Every failure throws slipwalk::Error naming the object and the file.
 #include <hdf5.h>
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -57,6 +58,21 @@ void write_attribute(hid_t object, const std::string& name, const std::string& v
 void write_attribute(hid_t object, const std::string& name, double value);
 void write_attribute(hid_t object, const std::string& name, std::int64_t value);
 void write_attribute(hid_t object, const std::string& name, std::span<const std::int8_t> values);
+
+/// CF `flag_values` and `flag_meanings` on `dataset` for an int8 enumeration: every value of
+/// `all` and its `name`, space-separated.
+template <class Enum, std::size_t N, class Name>
+void write_flags(hid_t dataset, const std::array<Enum, N>& all, Name name) {
+  std::vector<std::int8_t> values;
+  std::string meanings;
+  for (Enum e : all) {
+    values.push_back(static_cast<std::int8_t>(e));
+    if (!meanings.empty()) meanings += ' ';
+    meanings += name(e);
+  }
+  write_attribute(dataset, "flag_values", std::span<const std::int8_t>(values));
+  write_attribute(dataset, "flag_meanings", meanings);
+}
 
 /// A file being written: dimensions first, then variables on them.
 class Writer {

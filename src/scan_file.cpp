@@ -33,18 +33,7 @@ std::span<const std::int8_t> as_int8(const std::vector<Status>& s) {
   return {reinterpret_cast<const std::int8_t*>(s.data()), s.size()};
 }
 
-// CF flags: the status codes and their names, space-separated.
-void write_status_flags(hid_t dataset) {
-  std::vector<std::int8_t> values;
-  std::string meanings;
-  for (Status s : kFileStatuses) {
-    values.push_back(static_cast<std::int8_t>(s));
-    if (!meanings.empty()) meanings += ' ';
-    meanings += status_name(s);
-  }
-  h5::write_attribute(dataset, "flag_values", std::span<const std::int8_t>(values));
-  h5::write_attribute(dataset, "flag_meanings", meanings);
-}
+void write_status_flags(hid_t dataset) { h5::write_flags(dataset, kFileStatuses, status_name); }
 
 } // namespace
 

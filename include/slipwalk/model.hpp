@@ -17,6 +17,7 @@
 /// walker and the lockstep batch of the scan (where T is a pack of lanes); both then perform the
 /// same IEEE operations in the same order and give bit-identical results.
 #include <cmath>
+#include <string>
 
 namespace slipwalk {
 
@@ -27,6 +28,17 @@ struct ModelParameters {
   double stiffness = 14000.0; ///< k, leg spring stiffness [N/m]
   double gravity = 9.81;      ///< g [m/s^2]
 };
+
+/// A problem with the parameters in one line, or an empty string when they are valid: m, k
+/// and l0 positive and finite, g non-negative and finite.
+inline std::string validate(const ModelParameters& p) {
+  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (!positive(p.mass)) return "mass must be positive and finite";
+  if (!positive(p.stiffness)) return "stiffness must be positive and finite";
+  if (!positive(p.leg_length)) return "leg length must be positive and finite";
+  if (!(p.gravity >= 0.0 && std::isfinite(p.gravity))) return "gravity must be non-negative and finite";
+  return {};
+}
 
 /// Position and velocity of the point mass; also used for its time derivative.
 template <class T = double>

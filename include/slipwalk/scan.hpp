@@ -44,11 +44,7 @@ inline std::string validate(const ScanSpec& s) {
     if (a.max < a.min) return std::string(name) + " range is inverted (max < min)";
     return {};
   };
-  if (!positive(s.model.mass)) return "mass must be positive and finite";
-  if (!positive(s.model.stiffness)) return "stiffness must be positive and finite";
-  if (!positive(s.model.leg_length)) return "leg length must be positive and finite";
-  if (!(s.model.gravity >= 0.0 && std::isfinite(s.model.gravity)))
-    return "gravity must be non-negative and finite";
+  if (std::string problem = validate(s.model); !problem.empty()) return problem;
   for (const auto& [a, name] : {std::pair{&s.grid.energy, "energy"}, std::pair{&s.grid.alpha, "alpha"},
                                 std::pair{&s.grid.y0_fraction, "y0"}}) {
     if (std::string problem = axis(*a, name); !problem.empty()) return problem;

@@ -6,4 +6,5 @@
 #include <slipwalk/model.hpp>
 #include <slipwalk/rk4.hpp>
 #include <slipwalk/scan.hpp>
+#include <slipwalk/trajectory.hpp>
 #include <slipwalk/walker.hpp>

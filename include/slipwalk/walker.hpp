@@ -83,6 +83,10 @@ constexpr std::string_view rules_name(Rules r) { return r == Rules::seed ? "seed
 
 enum class Phase : std::int8_t { single_before_vlo, single_after_vlo, double_support };
 
+/// Every phase, in value order: the `flag_values` of a trajectory file.
+inline constexpr std::array<Phase, 3> kPhases{Phase::single_before_vlo, Phase::single_after_vlo,
+                                              Phase::double_support};
+
 constexpr std::string_view phase_name(Phase p) {
   switch (p) {
   case Phase::single_before_vlo: return "single_before_vlo";
@@ -115,6 +119,21 @@ struct VloState {
 };
 
 enum class EventKind : std::int8_t { start, vlo, touchdown, takeoff, end };
+
+/// Every event kind, in value order: the `flag_values` of a trajectory file.
+inline constexpr std::array<EventKind, 5> kEventKinds{EventKind::start, EventKind::vlo, EventKind::touchdown,
+                                                      EventKind::takeoff, EventKind::end};
+
+constexpr std::string_view event_kind_name(EventKind k) {
+  switch (k) {
+  case EventKind::start: return "start";
+  case EventKind::vlo: return "vlo";
+  case EventKind::touchdown: return "touchdown";
+  case EventKind::takeoff: return "takeoff";
+  case EventKind::end: return "end";
+  }
+  return "unknown";
+}
 
 /// What an observer's `on_event` receives.
 struct Event {

@@ -1,0 +1,186 @@
+#pragma once
+/// \file
+/// One walk in detail: a single configuration walked from a VLO for a number of touchdowns,
+/// with its events and, on request, its trajectory sampled along the way (the `walk` app, its
+/// file and the plots).
+///
+/// Legs are numbered by identity, not by role: leg 1 stands at the start (toe at x = 0) and
+/// the legs alternate at each touchdown, so after n touchdowns the stance (leading) leg is
+/// leg 1 + n mod 2. Numbered so, each leg's ground reaction force over its stance is one
+/// continuous curve (the walking gait's double hump), where by role it would jump at every
+/// touchdown.
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <slipwalk/model.hpp>
+#include <slipwalk/walker.hpp>
+
+namespace slipwalk {
+
+/// Touchdowns one walk may take at most: a bound on its memory (a trajectory keeps about a
+/// thousand samples a step at the default dt).
+inline constexpr int kMaxWalkSteps = 10000;
+
+/// A single walk: the model, the configuration, its start state and how far to go. The
+/// defaults are the seed's stable example gait at the seed's dt for single walks.
+struct WalkSpec {
+  ModelParameters model;
+  Rules rules = Rules::physical;
+  double energy = 839.0;          ///< total energy E [J]
+  double touchdown_angle = 1.068; ///< alpha, leg angle at touchdown from the horizontal [rad]
+  VloState start{0.995, 0.0};     ///< the start, a VLO of leg 1: height [m], vertical velocity [m/s]
+  int steps = 10;                 ///< touchdowns to walk: the run ends `ok` at the last one
+  double dt = 5e-4;               ///< RK4 step [s]
+  double max_stride_time = 5.0;   ///< a run with no VLO for this long ends in `timeout` [s]
+  int sample_every = 1;           ///< a trajectory sample every this many RK4 steps, and at events
+
+  WalkSettings settings() const { return {model, touchdown_angle, rules, dt, max_stride_time, {0, steps}}; }
+};
+
+/// A problem with the spec in one line, or an empty string when it is valid. The energy must
+/// at least pay for the start state: its potential energy (gravity and the vertical leg's
+/// spring) and the kinetic energy of vy.
+inline std::string validate(const WalkSpec& s) {
+  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  const auto number = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", v);
+    return std::string(text);
+  };
+  if (std::string problem = validate(s.model); !problem.empty()) return problem;
+  if (!std::isfinite(s.energy)) return "energy must be finite";
+  if (!(s.touchdown_angle > 0.0 && s.touchdown_angle <= std::numbers::pi / 2)) {
+    return "alpha must lie in (0, pi/2] rad";
+  }
+  const double l0 = s.model.leg_length;
+  if (!(s.start.y > 0.0 && s.start.y <= l0))
+    return "start height y must lie in (0, l0] = (0, " + number(l0) + "] m";
+  if (!std::isfinite(s.start.vy)) return "vertical velocity vy must be finite";
+  if (vlo_horizontal_speed_squared(s.model, s.energy, s.start.y, s.start.vy) < 0.0) {
+    const double needed = vlo_potential(s.model, s.start.y) + 0.5 * s.model.mass * s.start.vy * s.start.vy;
+    return "energy " + number(s.energy) + " J is below the " + number(needed) + " J the start needs" +
+           (s.start.vy == 0.0 ? " (its potential energy)" : " (its potential energy and m vy^2 / 2)");
+  }
+  if (!positive(s.dt)) return "dt must be positive and finite";
+  if (!positive(s.max_stride_time)) return "max stride time must be positive and finite";
+  if (s.steps < 1 || s.steps > kMaxWalkSteps) {
+    return "steps must be between 1 and " + std::to_string(kMaxWalkSteps);
+  }
+  if (s.sample_every < 1) return "every must be at least 1";
+  return {};
+}
+
+/// The walk at one instant, as a trajectory file stores it. Legs by identity: index 0 is leg 1.
+struct TrajectorySample {
+  double t; ///< [s]
+  State<> state;
+  Phase phase;
+  std::array<double, 2> toe;        ///< of each leg [m]; NaN while the leg swings
+  std::array<GroundForce, 2> force; ///< ground reaction through each leg [N]; zero while it swings
+  Walker::EnergyParts energy;       ///< [J]
+};
+
+/// An event of the walk, with whose toe it names and the energy error there.
+struct TrajectoryEvent {
+  Event event;
+  int leg;             ///< 1 or 2: the leg of `event.toe`
+  double energy_error; ///< (E - E0) / E0 at the event, with the contacts after its reset
+};
+
+/// Everything one walk gives.
+struct WalkResult {
+  Status status = Status::running;
+  double end_time = 0.0; ///< [s]
+  int steps = 0;         ///< touchdowns
+  int strides = 0;       ///< VLOs after the start
+  double max_energy_error = 0.0;
+  std::int64_t integration_steps = 0;
+  std::vector<TrajectoryEvent> events;   ///< in time order, the start first and the end last
+  std::vector<TrajectorySample> samples; ///< empty unless asked for
+};
+
+/// The walker's observer that keeps the events and, if `sample_every` > 0, the state after
+/// every `sample_every`-th step and after every step that ends at an event (so each reset is
+/// sampled where it happens, whatever the spacing), plus the start.
+class TrajectoryRecorder {
+ public:
+  TrajectoryRecorder(double start_energy, int sample_every)
+      : start_energy_(start_energy), sample_every_(sample_every) {}
+
+  void on_event(const Walker& w, const Event& e) {
+    events_.push_back({e, leg_of(w, e.kind), (w.energy() - start_energy_) / start_energy_});
+    if (e.kind == EventKind::start) {
+      record(w); // no step comes before it
+    } else {
+      event_since_sample_ = true;
+    }
+  }
+
+  void on_step(const Walker& w) {
+    if (sample_every_ <= 0) return;
+    ++steps_seen_;
+    if (event_since_sample_ || steps_seen_ % sample_every_ == 0) record(w);
+  }
+
+  std::vector<TrajectoryEvent>& events() { return events_; }
+  std::vector<TrajectorySample>& samples() { return samples_; }
+
+ private:
+  /// Index (0 or 1) of the stance leg in single support, the leading leg in double support.
+  static int lead_index(const Walker& w) { return w.steps() % 2; }
+
+  static int leg_of(const Walker& w, EventKind kind) {
+    // At a take-off the event's toe is the trailing leg's, which has just left the ground.
+    const int index = kind == EventKind::takeoff ? 1 - lead_index(w) : lead_index(w);
+    return index + 1;
+  }
+
+  void record(const Walker& w) {
+    if (sample_every_ <= 0) return;
+    constexpr double kSwing = std::numeric_limits<double>::quiet_NaN();
+    const int lead = lead_index(w);
+    const int trail = 1 - lead;
+    const std::array<GroundForce, 2> by_role = w.ground_forces();
+    TrajectorySample s{w.time(), w.state(), w.phase(), {kSwing, kSwing}, {}, w.energy_parts()};
+    s.toe[lead] = w.lead_toe();
+    s.force[lead] = by_role[0];
+    s.force[trail] = by_role[1];
+    if (w.phase() == Phase::double_support) s.toe[trail] = w.trail_toe();
+    samples_.push_back(s);
+    event_since_sample_ = false;
+  }
+
+  double start_energy_;
+  int sample_every_;
+  std::int64_t steps_seen_ = 0;
+  bool event_since_sample_ = false;
+  std::vector<TrajectoryEvent> events_;
+  std::vector<TrajectorySample> samples_;
+};
+
+/// Walks `spec` (validated) to its goal or a failure; with `record_samples`, its trajectory
+/// too. The VLOs are those a scan records for the same configuration, settings and dt, to the
+/// bit: the same walker takes the same steps, and observers do not touch the numbers.
+inline WalkResult run_walk(const WalkSpec& spec, bool record_samples) {
+  Walker walker(spec.settings(), spec.energy, spec.start);
+  TrajectoryRecorder recorder(spec.energy, record_samples ? spec.sample_every : 0);
+  WalkResult r;
+  r.status = walker.run(recorder);
+  r.end_time = walker.time();
+  r.steps = walker.steps();
+  r.strides = walker.strides();
+  r.max_energy_error = walker.max_energy_error();
+  r.integration_steps = walker.integration_steps();
+  r.events = std::move(recorder.events());
+  r.samples = std::move(recorder.samples());
+  return r;
+}
+
+} // namespace slipwalk

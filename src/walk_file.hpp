@@ -1,0 +1,22 @@
+#pragma once
+/// \file
+/// The walk file (`walk.h5`): one walk's trajectory and events with provenance, in one HDF5
+/// file that h5py and xarray (netCDF-4) read with named dimensions. See README.md for its
+/// layout.
+#include <cstdint>
+#include <string>
+
+#include <slipwalk/trajectory.hpp>
+
+#include "provenance.hpp"
+
+namespace slipwalk {
+
+/// The layout version this build writes (root attribute `slipwalk_schema`).
+inline constexpr std::int64_t kWalkSchemaVersion = 1;
+
+/// Writes the walk `result` of `spec` to `path` (a temporary name: see PendingOutput).
+void write_walk_file(const std::string& path, const WalkSpec& spec, const WalkResult& result,
+                     const Provenance& provenance);
+
+} // namespace slipwalk
