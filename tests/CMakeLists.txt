@@ -29,3 +29,12 @@ slipwalk_test(app_tests SOURCES apps/scan_grid_app.cpp apps/walk_app.cpp LIBRARI
 target_compile_definitions(app_tests PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE:scan_grid>"
                                              SLIPWALK_WALK="$<TARGET_FILE:walk>")
 add_dependencies(app_tests scan_grid walk)
+
+# The plotting script, run headless by Python's unittest on files the apps make; a ctest test
+# per test class of tests/plots/test_plots.py.
+set(SLIPWALK_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with matplotlib, h5py, numpy and xarray")
+foreach(group ScanPlots StatusPlots WalkPlots FixedPointPlots BadInput)
+  add_test(NAME "plots: ${group}" COMMAND ${SLIPWALK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plots/test_plots.py -v ${group})
+  set_tests_properties("plots: ${group}" PROPERTIES ENVIRONMENT
+    "SLIPWALK_SCAN_GRID=$<TARGET_FILE:scan_grid>;SLIPWALK_WALK=$<TARGET_FILE:walk>;SLIPWALK_PLOT=${PROJECT_SOURCE_DIR}/apps/slipwalk_plot.py;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/matplotlib")
+endforeach()

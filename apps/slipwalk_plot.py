@@ -1,0 +1,483 @@
+#!/usr/bin/python3
+"""slipwalk_plot: the figures of slipwalk's files, drawn headless with matplotlib (Agg).
+
+  slipwalk_plot.py scan SCAN.h5 [--fixed-points FIXED_POINTS.h5] [-o scan.png]
+      the configurations that survive the survival test in the (E, alpha, y0) box, in 3D and
+      as three 2D projections, with the fixed points (stable and unstable marked apart)
+  slipwalk_plot.py status SCAN.h5 [--y0-index K] [-o status.png]
+      the status of the stride runs over (E, alpha) for one y0 row of the grid
+  slipwalk_plot.py walk WALK.h5 [--detail-steps N] [-o walk.png]
+      one walk: the path with the legs at touchdown and take-off, y(t), both legs' ground
+      reaction forces, and kinetic, potential and spring energy against time
+  slipwalk_plot.py fixed-points FIXED_POINTS.h5 [-o fixed_points.png]
+      the fixed points over (E, alpha) coloured by their largest eigenvalue modulus, and their
+      eigenvalues in the complex plane with the unit circle
+
+Every subcommand takes --dpi (default 100) and --pdf (a PDF beside the PNG). Each figure has a
+fixed size in inches (FIGURE_SIZES), so its PNG is exactly width * dpi by height * dpi pixels.
+Files are written under a temporary name and renamed into place. Bad input ends with one line,
+"slipwalk_plot: error: ...", and exit status 1 (2 for a bad command line).
+"""
+import argparse
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg", force=True)  # headless whatever the environment says
+
+import h5py  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib import pyplot as plt  # noqa: E402
+from matplotlib.colors import ListedColormap, BoundaryNorm, TwoSlopeNorm  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
+
+PROGRAM = "slipwalk_plot"
+
+#: Figure sizes [in], by subcommand.
+FIGURE_SIZES = {
+    "scan": (12.0, 9.0),
+    "status": (8.0, 6.0),
+    "walk": (12.0, 11.0),
+    "fixed-points": (12.0, 5.5),
+}
+
+#: The schema version of each file kind this script reads.
+SCHEMAS = {"scan": 1, "walk": 1, "fixed_points": 1}
+
+LEG_COLOURS = ("tab:blue", "tab:orange")
+STABLE_STYLE = dict(marker="o", color="tab:green", edgecolor="black", linewidth=0.6, s=60, zorder=5)
+UNSTABLE_STYLE = dict(marker="X", color="tab:red", edgecolor="black", linewidth=0.6, s=70, zorder=5)
+
+
+class PlotError(Exception):
+    """A problem with the input, reported in one line."""
+
+
+def text(value):
+    """An HDF5 string attribute as str (h5py gives fixed-length strings as bytes)."""
+    return value.decode() if isinstance(value, bytes) else str(value)
+
+
+def open_file(path, kind):
+    """Opens `path` as a slipwalk file of `kind` ("scan", "walk", "fixed_points")."""
+    if not os.path.isfile(path):
+        raise PlotError(f"{path}: no such file")
+    try:
+        f = h5py.File(path, "r")
+    except OSError:
+        raise PlotError(f"{path}: not an HDF5 file") from None
+    found = text(f.attrs.get("slipwalk_file", b""))
+    if found != kind:
+        f.close()
+        raise PlotError(f"{path}: not a slipwalk {kind} file (slipwalk_file = {found!r})")
+    schema = int(f.attrs.get("slipwalk_schema", -1))
+    if schema != SCHEMAS[kind]:
+        f.close()
+        raise PlotError(f"{path}: {kind} schema {schema} is not known here (this script reads {SCHEMAS[kind]})")
+    return f
+
+
+def read(f, name):
+    """The whole variable `name` of `f` as an array."""
+    if name not in f:
+        raise PlotError(f"{f.filename}: has no variable {name}")
+    return f[name][()]
+
+
+def flag_names(dataset):
+    """{value: name} from a variable's CF flag_values and flag_meanings."""
+    values = dataset.attrs["flag_values"]
+    names = text(dataset.attrs["flag_meanings"]).split()
+    return dict(zip((int(v) for v in values), names))
+
+
+def figure(kind):
+    return plt.figure(figsize=FIGURE_SIZES[kind], layout="constrained")
+
+
+def check_output(path):
+    """Raises PlotError unless `path` can be written: before the work, not after it."""
+    directory = os.path.dirname(path) or "."
+    if not os.path.isdir(directory):
+        raise PlotError(f"output directory {directory} does not exist")
+    if os.path.isdir(path):
+        raise PlotError(f"output {path} is a directory")
+
+
+def save(fig, path, dpi, pdf):
+    """Writes `fig` to `path` (PNG) and, with `pdf`, beside it as PDF; each whole or not at all."""
+    outputs = [(path, "png")]
+    if pdf:
+        outputs.append((os.path.splitext(path)[0] + ".pdf", "pdf"))
+    for target, fmt in outputs:
+        temporary = f"{target}.partial-{os.getpid()}"
+        try:
+            fig.savefig(temporary, format=fmt, dpi=dpi)
+            os.replace(temporary, target)
+        finally:
+            if os.path.exists(temporary):
+                os.remove(temporary)
+    plt.close(fig)
+    return [target for target, _ in outputs]
+
+
+# --- fixed points ---------------------------------------------------------------------------
+
+
+class FixedPoints:
+    """The variables of a fixed_points.h5 the figures use; any of them may have length 0."""
+
+    def __init__(self, path):
+        with open_file(path, "fixed_points") as f:
+            self.path = path
+            self.energy = read(f, "energy")
+            self.alpha = read(f, "alpha")
+            self.y = read(f, "y")
+            self.stable = read(f, "stable").astype(bool)
+            self.max_modulus = read(f, "max_modulus")
+            self.eig_re = read(f, "eig_re").reshape(-1, 2)
+            self.eig_im = read(f, "eig_im").reshape(-1, 2)
+            self.candidate_energy = read(f, "candidate_energy")
+            self.candidate_alpha = read(f, "candidate_alpha")
+            self.candidate_fixed_point = read(f, "candidate_fixed_point")
+
+    def __len__(self):
+        return len(self.energy)
+
+
+def plot_fixed_points(args):
+    fp = FixedPoints(args.file)
+    fig = figure("fixed-points")
+    left, right = fig.subplots(1, 2, gridspec_kw=dict(width_ratios=(1.25, 1)))
+    n_stable = int(fp.stable.sum())
+    fig.suptitle(f"{len(fp)} fixed points ({n_stable} stable, {len(fp) - n_stable} unstable): {args.file}")
+
+    failed = fp.candidate_fixed_point < 0
+    if failed.any():
+        left.scatter(fp.candidate_energy[failed], fp.candidate_alpha[failed], marker=".", s=12, color="0.7",
+                     label="candidate, Newton did not converge")
+    # Diverging about 1: blue inside the unit circle (stable), red outside.
+    top = max(2.0, float(np.max(fp.max_modulus)) * 1.05) if len(fp) else 2.0
+    norm = TwoSlopeNorm(vmin=0.0, vcenter=1.0, vmax=top)
+    cmap = plt.get_cmap("coolwarm")
+    for mask, marker, label in ((fp.stable, "o", "stable"), (~fp.stable, "^", "unstable")):
+        if mask.any():
+            left.scatter(fp.energy[mask], fp.alpha[mask], c=fp.max_modulus[mask], cmap=cmap, norm=norm,
+                         marker=marker, s=70, edgecolor="black", linewidth=0.6, label=label, zorder=3)
+    bar = fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cmap), ax=left)
+    bar.set_label("largest eigenvalue modulus (black line: 1, the unit circle)")
+    bar.ax.axhline(1.0, color="black", linewidth=2)
+    left.set_xlabel("energy E [J]")
+    left.set_ylabel("touchdown angle alpha [rad]")
+    left.set_title("fixed points over (E, alpha)")
+
+    circle = np.linspace(0.0, 2.0 * np.pi, 361)
+    right.plot(np.cos(circle), np.sin(circle), color="black", linewidth=1, label="unit circle")
+    right.axhline(0.0, color="0.8", linewidth=0.5)
+    right.axvline(0.0, color="0.8", linewidth=0.5)
+    for mask, marker, label in ((fp.stable, "o", "of a stable fixed point"),
+                                (~fp.stable, "^", "of an unstable fixed point")):
+        if mask.any():
+            modulus = np.repeat(fp.max_modulus[mask], 2)
+            right.scatter(fp.eig_re[mask].ravel(), fp.eig_im[mask].ravel(), c=modulus, cmap=cmap, norm=norm,
+                          marker=marker, s=40, edgecolor="black", linewidth=0.5, label=label, zorder=3)
+    reach = max(1.2, float(np.max(np.hypot(fp.eig_re, fp.eig_im))) * 1.1) if len(fp) else 1.2
+    right.set_xlim(-reach, reach)
+    right.set_ylim(-reach, reach)
+    right.set_aspect("equal")
+    right.set_xlabel("Re lambda")
+    right.set_ylabel("Im lambda")
+    right.set_title("eigenvalues of the stride map's Jacobian")
+    if len(fp) == 0:
+        for ax in (left, right):
+            ax.text(0.5, 0.5, "no fixed points found", transform=ax.transAxes, ha="center", va="center")
+    for ax in (left, right):
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(loc="best", fontsize=8)
+    return fig
+
+
+# --- scan -----------------------------------------------------------------------------------
+
+
+class Scan:
+    """The variables of a scan.h5 the figures use."""
+
+    def __init__(self, path):
+        with open_file(path, "scan") as f:
+            self.path = path
+            self.energy = read(f, "energy")
+            self.alpha = read(f, "alpha")
+            self.y0 = read(f, "y0")  # (alpha, y0_index)
+            self.y0_fraction = read(f, "y0_fraction")
+            self.status = read(f, "status")
+            self.status_names = flag_names(f["status"])
+            self.steps_survived = read(f, "steps_survived")
+            self.survival_steps = int(f.attrs["survival_steps"])
+            self.strides = int(f.attrs["strides"])
+            self.rules = text(f.attrs["rules"])
+
+
+def survivors(scan):
+    """(E, alpha, y0) of the configurations that survive the survival test, or, where the scan
+    made none, that completed their strides; and a phrase saying which."""
+    if scan.survival_steps > 0:
+        mask = scan.steps_survived >= scan.survival_steps
+        what = f"survive {scan.survival_steps} touchdowns"
+    else:
+        mask = scan.status == 0
+        what = f"complete {scan.strides} strides"
+    i, j, k = np.nonzero(mask)
+    return scan.energy[i], scan.alpha[j], scan.y0[j, k], what
+
+
+def plot_scan(args):
+    scan = Scan(args.file)
+    fp = FixedPoints(args.fixed_points) if args.fixed_points else None
+    energy, alpha, y0, what = survivors(scan)
+    fig = figure("scan")
+    grid = fig.add_gridspec(2, 2)
+    ax3d = fig.add_subplot(grid[0, 0], projection="3d")
+    projections = [fig.add_subplot(grid[0, 1]), fig.add_subplot(grid[1, 0]), fig.add_subplot(grid[1, 1])]
+    title = (f"{len(energy)} of {scan.status.size} configurations {what} "
+             f"({scan.rules} rules): {os.path.basename(args.file)}")
+    fig.suptitle(title)
+    points = dict(s=4, color="tab:blue", alpha=0.35, linewidths=0)
+    ax3d.scatter(energy, alpha, y0, **points)
+    labels = {"E": "energy E [J]", "alpha": "touchdown angle alpha [rad]", "y0": "initial height y0 [m]"}
+    ax3d.set_xlabel(labels["E"], fontsize=8)
+    ax3d.set_ylabel(labels["alpha"], fontsize=8)
+    ax3d.set_zlabel(labels["y0"], fontsize=8)
+    ax3d.tick_params(labelsize=7)
+    values = {"E": energy, "alpha": alpha, "y0": y0}
+    for ax, (u, v) in zip(projections, (("E", "alpha"), ("E", "y0"), ("alpha", "y0"))):
+        ax.scatter(values[u], values[v], **points)
+        ax.set_xlabel(labels[u])
+        ax.set_ylabel(labels[v])
+    legend = [Patch(color="tab:blue", alpha=0.5, label=f"configurations that {what}")]
+    if fp is not None:
+        fixed = {"E": fp.energy, "alpha": fp.alpha, "y0": fp.y}
+        for mask, style, name in ((fp.stable, STABLE_STYLE, "stable"), (~fp.stable, UNSTABLE_STYLE, "unstable")):
+            if not mask.any():
+                continue
+            ax3d.scatter(fp.energy[mask], fp.alpha[mask], fp.y[mask], **style)
+            for ax, (u, v) in zip(projections, (("E", "alpha"), ("E", "y0"), ("alpha", "y0"))):
+                ax.scatter(fixed[u][mask], fixed[v][mask], **style)
+            legend.append(plt.Line2D([], [], linestyle="", marker=style["marker"], color=style["color"],
+                                     markeredgecolor="black", markersize=8,
+                                     label=f"{int(mask.sum())} {name} fixed points (y0 = y*)"))
+        if len(fp) == 0:
+            legend.append(Patch(color="none", label="no fixed points found"))
+    projections[0].legend(handles=legend, loc="best", fontsize=8)
+    return fig
+
+
+def cell_edges(values):
+    """Edges of cells whose left ends are `values` (the grid's convention), for pcolormesh."""
+    step = float(values[1] - values[0]) if len(values) > 1 else 1.0
+    return np.append(values, values[-1] + step)
+
+
+def plot_status(args):
+    scan = Scan(args.file)
+    rows = scan.status.shape[2]
+    if not 0 <= args.y0_index < rows:
+        raise PlotError(f"--y0-index {args.y0_index} is outside the grid's y0 rows 0..{rows - 1}")
+    k = args.y0_index
+    status = scan.status[:, :, k]
+    codes = sorted(scan.status_names)
+    palette = {"not_run": "white", "ok": "tab:green", "invalid_energy": "0.35", "backward": "tab:purple",
+               "fell": "tab:brown", "jumped": "tab:pink", "flight": "tab:orange",
+               "vlo_in_double_support": "tab:cyan", "timeout": "tab:olive"}
+    colours = [palette.get(scan.status_names[c], "black") for c in codes]
+    cmap = ListedColormap(colours)
+    norm = BoundaryNorm(np.append(codes, codes[-1] + 1) - 0.5, cmap.N)
+    fig = figure("status")
+    ax = fig.subplots()
+    ax.pcolormesh(cell_edges(scan.energy), cell_edges(scan.alpha), status.T, cmap=cmap, norm=norm)
+    handles = [Patch(facecolor=colours[n], edgecolor="black", linewidth=0.5,
+                     label=f"{scan.status_names[c]} ({int(np.sum(status == c))})")
+               for n, c in enumerate(codes) if np.any(status == c)]
+    if scan.survival_steps > 0:
+        i, j = np.nonzero(scan.steps_survived[:, :, k] >= scan.survival_steps)
+        step_e = cell_edges(scan.energy)[1] - scan.energy[0]
+        step_a = cell_edges(scan.alpha)[1] - scan.alpha[0]
+        ax.scatter(scan.energy[i] + step_e / 2, scan.alpha[j] + step_a / 2, marker=".", s=10, color="black")
+        handles.append(plt.Line2D([], [], linestyle="", marker=".", color="black",
+                                  label=f"survives {scan.survival_steps} touchdowns ({len(i)})"))
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    ax.set_xlabel("energy E [J]")
+    ax.set_ylabel("touchdown angle alpha [rad]")
+    fraction = scan.y0_fraction[k]
+    ax.set_title(f"status of the {scan.strides}-stride runs, y0 row {k}: "
+                 f"y0 = l0 sin(alpha) + {fraction:.3g} (l0 - l0 sin(alpha))", fontsize=10)
+    return fig
+
+
+# --- walk -----------------------------------------------------------------------------------
+
+
+def plot_walk(args):
+    with open_file(args.file, "walk") as f:
+        w = {name: read(f, name) for name in (
+            "t", "x", "y", "phase", "toe", "grf_vertical", "grf_horizontal", "kinetic_energy",
+            "potential_energy", "spring_energy", "event_time", "event_kind", "event_x", "event_y", "event_toe",
+            "event_leg")}
+        kinds = {name: value for value, name in flag_names(f["event_kind"]).items()}
+        a = {name: f.attrs[name] for name in ("energy", "alpha", "start_y", "start_vy", "dt", "mass", "gravity",
+                                              "leg_length", "t_end", "steps_taken", "strides")}
+        status = text(f.attrs["status"])
+        rules = text(f.attrs["rules"])
+    t = w["t"]
+    kind = w["event_kind"]
+    touchdowns = w["event_time"][kind == kinds["touchdown"]]
+    takeoffs = w["event_time"][kind == kinds["takeoff"]]
+    # The detail panels show the start up to the N-th touchdown: a few strides, readable.
+    shown = min(args.detail_steps, len(touchdowns))
+    t_detail = touchdowns[shown - 1] if shown > 0 else t[-1]
+    detail = t <= t_detail
+    # Double support runs from each touchdown to the next take-off, or to the end of the walk.
+    double_support = list(zip(touchdowns, np.append(takeoffs, t[-1])[:len(touchdowns)]))
+
+    fig = figure("walk")
+    grid = fig.add_gridspec(4, 2, height_ratios=(1.3, 1.0, 1.0, 1.0))
+    path_ax = fig.add_subplot(grid[0, :])
+    y_ax = fig.add_subplot(grid[1, :])
+    vertical_ax = fig.add_subplot(grid[2, 0])
+    horizontal_ax = fig.add_subplot(grid[2, 1], sharex=vertical_ax)
+    energy_ax = fig.add_subplot(grid[3, :], sharex=vertical_ax)
+    vy_text = f", vy = {a['start_vy']:g} m/s" if a["start_vy"] != 0 else ""
+    fig.suptitle(f"E = {a['energy']:g} J, alpha = {a['alpha']:g} rad, y0 = {a['start_y']:g} m{vy_text} "
+                 f"({rules} rules, dt = {a['dt']:g} s): {status} at t = {a['t_end']:.3f} s after "
+                 f"{a['steps_taken']} steps, {a['strides']} strides")
+
+    # The path, with each leg drawn from its toe to the mass when it lands and when it leaves.
+    path_ax.plot(w["x"][detail], w["y"][detail], color="black", linewidth=1.2, label="mass")
+    path_ax.axhline(0.0, color="0.4", linewidth=1)
+    in_detail = w["event_time"] <= t_detail
+    for event, style in (("touchdown", "-"), ("takeoff", "--")):
+        for n in np.nonzero((kind == kinds[event]) & in_detail)[0]:
+            leg = int(w["event_leg"][n]) - 1
+            path_ax.plot([w["event_toe"][n], w["event_x"][n]], [0.0, w["event_y"][n]], style,
+                         color=LEG_COLOURS[leg], linewidth=1.5)
+            path_ax.plot(w["event_toe"][n], 0.0, "^", color=LEG_COLOURS[leg], markersize=6)
+    path_ax.set_aspect("equal")
+    path_ax.set_ylim(-0.05, 1.1 * a["leg_length"])
+    path_ax.set_xlabel("x [m]")
+    path_ax.set_ylabel("y [m]")
+    path_ax.set_title(f"path of the mass to touchdown {shown}, legs at touchdown (solid) and take-off (dashed)",
+                      fontsize=10)
+    path_ax.legend(handles=[plt.Line2D([], [], color=c, label=f"leg {n + 1}") for n, c in enumerate(LEG_COLOURS)]
+                   + [plt.Line2D([], [], color="black", label="mass")], loc="lower right", fontsize=8, ncol=3)
+
+    # Height over the whole walk, double support shaded.
+    y_ax.plot(t, w["y"], color="black", linewidth=0.8)
+    for start, end in double_support:
+        y_ax.axvspan(start, end, color="tab:gray", alpha=0.25, linewidth=0)
+    y_ax.axhline(a["leg_length"] * np.sin(a["alpha"]), color="tab:red", linewidth=0.8, linestyle=":",
+                 label="touchdown height l0 sin(alpha)")
+    y_ax.set_xlim(0.0, t[-1])
+    y_ax.set_xlabel("t [s]")
+    y_ax.set_ylabel("y [m]")
+    y_ax.set_title("height of the mass over the whole walk (double support shaded)", fontsize=10)
+    y_ax.legend(loc="lower left", fontsize=8)
+
+    td = t[detail]
+    weight = a["mass"] * a["gravity"]
+    for leg in range(2):
+        vertical_ax.plot(td, w["grf_vertical"][detail, leg], color=LEG_COLOURS[leg], label=f"leg {leg + 1}")
+        horizontal_ax.plot(td, w["grf_horizontal"][detail, leg], color=LEG_COLOURS[leg], label=f"leg {leg + 1}")
+    vertical_ax.plot(td, w["grf_vertical"][detail].sum(axis=1), color="black", linewidth=0.8, linestyle="--",
+                     label="both")
+    vertical_ax.axhline(weight, color="0.5", linewidth=0.8, linestyle=":", label="body weight m g")
+    horizontal_ax.axhline(0.0, color="0.5", linewidth=0.8)
+    vertical_ax.set_ylabel("vertical GRF [N]")
+    horizontal_ax.set_ylabel("horizontal GRF [N]")
+    vertical_ax.set_title("vertical ground reaction force", fontsize=10)
+    horizontal_ax.set_title("horizontal ground reaction force (< 0 braking)", fontsize=10)
+    for ax in (vertical_ax, horizontal_ax):
+        ax.set_xlabel("t [s]")
+        ax.set_xlim(0.0, t_detail)
+        low, high = ax.get_ylim()
+        ax.set_ylim(low, high + 0.3 * (high - low))  # room for the legend above the curves
+        ax.legend(loc="upper center", fontsize=8, ncol=4)
+
+    # Energy by kind as changes from the start: kinetic and potential swing against each other.
+    total = w["kinetic_energy"] + w["potential_energy"] + w["spring_energy"]
+    for name, values, colour in (("kinetic", w["kinetic_energy"], "tab:red"),
+                                 ("potential m g y", w["potential_energy"], "tab:blue"),
+                                 ("spring", w["spring_energy"], "tab:green"),
+                                 ("total", total, "black")):
+        energy_ax.plot(td, values[detail] - values[0], color=colour, label=name)
+    energy_ax.set_xlabel("t [s]")
+    energy_ax.set_ylabel("change since the start [J]")
+    energy_ax.set_title("energy by kind", fontsize=10)
+    low, high = energy_ax.get_ylim()
+    energy_ax.set_ylim(low, high + 0.25 * (high - low))
+    energy_ax.legend(loc="upper center", fontsize=8, ncol=4)
+    for ax in (vertical_ax, horizontal_ax, energy_ax):
+        for start, end in double_support:
+            if start <= t_detail:
+                ax.axvspan(start, end, color="tab:gray", alpha=0.2, linewidth=0)
+    return fig
+
+
+# --- command line ---------------------------------------------------------------------------
+
+
+class Parser(argparse.ArgumentParser):
+    def error(self, message):
+        """One line on stderr and exit status 2, like the C++ apps."""
+        self.exit(2, f"{PROGRAM}: error: {message}\n")
+
+
+def parser():
+    p = Parser(prog=PROGRAM, description=__doc__.split("\n\n")[0])
+    sub = p.add_subparsers(dest="command", required=True, parser_class=Parser)
+
+    def common(command, help_text, default_output):
+        s = sub.add_parser(command, help=help_text)
+        s.add_argument("-o", "--output", default=default_output, help=f"PNG file (default {default_output})")
+        s.add_argument("--dpi", type=int, default=100, help="resolution [dots per inch] (default 100)")
+        s.add_argument("--pdf", action="store_true", help="also write a PDF beside the PNG")
+        return s
+
+    s = common("scan", "configurations that survive, with fixed points, in (E, alpha, y0)", "scan.png")
+    s.add_argument("file", help="scan.h5 from scan_grid")
+    s.add_argument("--fixed-points", help="fixed_points.h5 from find_fixed_points")
+    s.set_defaults(plot=plot_scan)
+    s = common("status", "status over (E, alpha) for one y0 row", "status.png")
+    s.add_argument("file", help="scan.h5 from scan_grid")
+    s.add_argument("--y0-index", type=int, default=0, help="y0 row of the grid (default 0)")
+    s.set_defaults(plot=plot_status)
+    s = common("walk", "one walk over time", "walk.png")
+    s.add_argument("file", help="trajectory file from walk -o")
+    s.add_argument("--detail-steps", type=int, default=4,
+                   help="the path, forces and energies are shown up to this touchdown (default 4)")
+    s.set_defaults(plot=plot_walk)
+    s = common("fixed-points", "fixed points and their eigenvalues", "fixed_points.png")
+    s.add_argument("file", help="fixed_points.h5 from find_fixed_points")
+    s.set_defaults(plot=plot_fixed_points)
+    return p
+
+
+def main(argv=None):
+    args = parser().parse_args(argv)
+    try:
+        if args.dpi < 10 or args.dpi > 1000:
+            raise PlotError(f"--dpi must be between 10 and 1000, got {args.dpi}")
+        if getattr(args, "detail_steps", 1) < 1:
+            raise PlotError(f"--detail-steps must be at least 1, got {args.detail_steps}")
+        check_output(args.output)
+        written = save(args.plot(args), args.output, args.dpi, args.pdf)
+    except PlotError as e:
+        print(f"{PROGRAM}: error: {e}", file=sys.stderr)
+        return 1
+    for path in written:
+        print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

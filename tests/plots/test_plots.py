@@ -1,0 +1,228 @@
+"""apps/slipwalk_plot.py as a user runs it, headless: each figure from a tiny scan made with
+scan_grid, a short walk made with walk, and small fixed_points.h5 files written here (one with
+no fixed points), checked by its PNG header's pixel size; what the figures select, checked
+against the apps' own counts; and bad input refused in one line with no file written.
+
+Run by ctest (tests/CMakeLists.txt) with the paths of the apps and the script in the
+environment: SLIPWALK_SCAN_GRID, SLIPWALK_WALK, SLIPWALK_PLOT.
+"""
+import importlib.util
+import os
+import re
+import struct
+import subprocess
+import sys
+import tempfile
+import unittest
+import warnings
+
+import h5py
+import numpy as np
+
+SCAN_GRID = os.environ["SLIPWALK_SCAN_GRID"]
+WALK = os.environ["SLIPWALK_WALK"]
+PLOT = os.environ["SLIPWALK_PLOT"]
+
+TINY_SCAN = ["--energy-min", "810", "--energy-max", "840", "--energy-count", "6", "--alpha-min", "1.1",
+             "--alpha-max", "1.3", "--alpha-count", "5", "--y0-count", "4", "--survival-steps", "4", "-q"]
+
+
+def load_plot_module():
+    spec = importlib.util.spec_from_file_location("slipwalk_plot", PLOT)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def png_size(path):
+    """(width, height) in pixels from a PNG's IHDR chunk, which the format puts first."""
+    with open(path, "rb") as f:
+        head = f.read(24)
+    if head[:8] != b"\x89PNG\r\n\x1a\n" or head[12:16] != b"IHDR":
+        raise AssertionError(f"{path} is not a PNG file")
+    return struct.unpack(">II", head[16:24])
+
+
+def write_fixed_points(path, points, candidates):
+    """A fixed_points.h5 in the layout find_fixed_points writes. `points`: dicts with energy,
+    alpha, y, vy, stable, eig (two complex numbers); `candidates`: (E, alpha, y0, fixed point
+    index or -1)."""
+    n = len(points)
+    with h5py.File(path, "w") as f:
+        f.attrs["slipwalk_file"] = np.bytes_("fixed_points")
+        f.attrs["slipwalk_schema"] = np.int64(1)
+        f.attrs["rules"] = np.bytes_("physical")
+        f.attrs["integrator"] = np.bytes_("rk4")
+        for name, value in (("mass", 80.0), ("leg_length", 1.0), ("stiffness", 14000.0), ("gravity", 9.81)):
+            f.attrs[name] = value
+        for dim, length in (("fixed_point", n), ("eig", 2), ("candidate", len(candidates))):
+            f.create_dataset(dim, data=np.arange(length, dtype=np.int32))
+            f[dim].make_scale(dim)
+
+        def variable(name, values, dims, dtype=np.float64, units=None):
+            f.create_dataset(name, data=np.asarray(values, dtype=dtype).reshape([len(f[d]) for d in dims]))
+            for axis, dim in enumerate(dims):
+                f[name].dims[axis].attach_scale(f[dim])
+            if units:
+                f[name].attrs["units"] = np.bytes_(units)
+
+        eig = np.array([p["eig"] for p in points], dtype=complex).reshape(n, 2)
+        for name, units in (("energy", "J"), ("alpha", "rad"), ("y", "m"), ("vy", "m s-1")):
+            variable(name, [p[name] for p in points], ["fixed_point"], units=units)
+        variable("vx", [1.2] * n, ["fixed_point"], units="m s-1")
+        variable("stable", [p["stable"] for p in points], ["fixed_point"], dtype=np.int8)
+        for name, units in (("step_length", "m"), ("step_time", "s"), ("speed", "m s-1")):
+            variable(name, [0.7] * n, ["fixed_point"], units=units)
+        variable("newton_iterations", [4] * n, ["fixed_point"], dtype=np.int32)
+        variable("residual", [1e-12] * n, ["fixed_point"])
+        variable("max_modulus", np.abs(eig).max(axis=1) if n else [], ["fixed_point"])
+        variable("eig_re", eig.real, ["fixed_point", "eig"])
+        variable("eig_im", eig.imag, ["fixed_point", "eig"])
+        for column, name in enumerate(("candidate_energy", "candidate_alpha", "candidate_y0")):
+            variable(name, [c[column] for c in candidates], ["candidate"])
+        variable("candidate_fixed_point", [c[3] for c in candidates], ["candidate"], dtype=np.int32)
+
+
+SOME_FIXED_POINTS = [
+    dict(energy=820.0, alpha=1.18, y=0.97, vy=0.0, stable=1, eig=[0.6 + 0.5j, 0.6 - 0.5j]),
+    dict(energy=830.0, alpha=1.22, y=0.98, vy=0.0, stable=0, eig=[1.7, 0.3]),
+    dict(energy=835.0, alpha=1.15, y=0.99, vy=0.05, stable=0, eig=[-1.1, 0.8]),
+]
+SOME_CANDIDATES = [(820.0, 1.18, 0.97, 0), (830.0, 1.22, 0.98, 1), (835.0, 1.15, 0.99, 2), (815.0, 1.2, 0.96, -1)]
+
+
+class PlotCase(unittest.TestCase):
+    """Shares one tiny scan, one short walk and the fixed_points files of a test class."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.folder = tempfile.TemporaryDirectory(prefix="slipwalk-plot-test-")
+        cls.dir = cls.folder.name
+        cls.scan = os.path.join(cls.dir, "scan.h5")
+        made = subprocess.run([SCAN_GRID, *TINY_SCAN, "-o", cls.scan], capture_output=True, text=True, check=True)
+        cls.scan_summary = made.stdout
+        cls.walk = os.path.join(cls.dir, "walk.h5")
+        subprocess.run([WALK, "--energy", "839", "--alpha", "1.068", "--y0", "0.995", "--steps", "5", "-o", cls.walk],
+                       capture_output=True, check=True)
+        cls.fixed_points = os.path.join(cls.dir, "fixed_points.h5")
+        write_fixed_points(cls.fixed_points, SOME_FIXED_POINTS, SOME_CANDIDATES)
+        cls.no_fixed_points = os.path.join(cls.dir, "no_fixed_points.h5")
+        write_fixed_points(cls.no_fixed_points, [], [(815.0, 1.2, 0.96, -1)])
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.folder.cleanup()
+
+    def plot(self, *args):
+        env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "MPLBACKEND")}
+        return subprocess.run([sys.executable, PLOT, *args], capture_output=True, text=True, env=env)
+
+    def assert_figure(self, command, name, inches, *args, dpi=40):
+        """Runs `command` and checks its PNG: there, non-empty, inches * dpi pixels."""
+        out = os.path.join(self.dir, name)
+        done = self.plot(command, *args, "--dpi", str(dpi), "-o", out)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertEqual(done.stdout.splitlines()[0], f"wrote {out}")
+        self.assertGreater(os.path.getsize(out), 1000)
+        self.assertEqual(png_size(out), (round(inches[0] * dpi), round(inches[1] * dpi)))
+        return out
+
+    def assert_refused(self, says, *args):
+        out = os.path.join(self.dir, "refused.png")
+        done = self.plot(*args, "-o", out)
+        self.assertNotEqual(done.returncode, 0)
+        self.assertEqual(done.stderr.count("\n"), 1, done.stderr)
+        self.assertTrue(done.stderr.startswith("slipwalk_plot: error: "), done.stderr)
+        self.assertIn(says, done.stderr)
+        self.assertFalse(os.path.exists(out))
+        self.assertEqual([f for f in os.listdir(self.dir) if "partial" in f], [])
+
+
+class ScanPlots(PlotCase):
+    def test_scan_figure(self):
+        self.assert_figure("scan", "scan.png", (12, 9), self.scan)
+
+    def test_scan_figure_with_fixed_points_and_pdf(self):
+        out = self.assert_figure("scan", "scan_fp.png", (12, 9), self.scan, "--fixed-points", self.fixed_points,
+                                 "--pdf", dpi=30)
+        with open(out[:-4] + ".pdf", "rb") as f:
+            self.assertEqual(f.read(5), b"%PDF-")
+
+    def test_scan_figure_with_no_fixed_points(self):
+        self.assert_figure("scan", "scan_nofp.png", (12, 9), self.scan, "--fixed-points", self.no_fixed_points)
+
+    def test_survivors_are_the_scan_grid_count_inside_the_box(self):
+        plot = load_plot_module()
+        scan = plot.Scan(self.scan)
+        energy, alpha, y0, what = plot.survivors(scan)
+        # scan_grid's summary: "configurations by touchdowns survived: ... 4:N"
+        survived = int(re.search(r" 4:(\d+)", self.scan_summary).group(1))
+        self.assertGreater(survived, 0)
+        self.assertEqual(len(energy), survived)
+        self.assertEqual(what, "survive 4 touchdowns")
+        self.assertTrue(np.all((810 <= energy) & (energy < 840)))
+        self.assertTrue(np.all((1.1 <= alpha) & (alpha < 1.3)))
+        # Every y0 lies between the touchdown height and the leg length.
+        self.assertTrue(np.all((np.sin(alpha) - 1e-12 <= y0) & (y0 <= 1.0)))
+
+
+class StatusPlots(PlotCase):
+    def test_status_map(self):
+        self.assert_figure("status", "status.png", (8, 6), self.scan, "--y0-index", "3")
+
+    def test_status_row_outside_the_grid(self):
+        self.assert_refused("--y0-index 4 is outside the grid's y0 rows 0..3", "status", self.scan,
+                            "--y0-index", "4")
+
+
+class WalkPlots(PlotCase):
+    def test_walk_figure(self):
+        self.assert_figure("walk", "walk.png", (12, 11), self.walk)
+        self.assert_figure("walk", "walk_long_detail.png", (12, 11), self.walk, "--detail-steps", "50", dpi=20)
+
+    def test_walk_file_reads_in_xarray_with_named_dimensions(self):
+        with warnings.catch_warnings():
+            # Debian 12's netCDF4 module was built against another numpy and says so on import.
+            warnings.filterwarnings("ignore", "numpy.ndarray size changed")
+            import xarray
+        with xarray.open_dataset(self.walk) as ds:
+            self.assertEqual(set(ds.grf_vertical.dims), {"sample", "leg"})
+            self.assertEqual(ds.event_kind.dims, ("event",))
+            self.assertEqual(ds.y.attrs["units"], "m")
+            self.assertEqual(list(ds.leg.values), [1, 2])
+            kinds = dict(zip(ds.event_kind.attrs["flag_values"], ds.event_kind.attrs["flag_meanings"].split()))
+            self.assertEqual([kinds[k] for k in ds.event_kind.values[:4]], ["start", "touchdown", "takeoff", "vlo"])
+
+
+class FixedPointPlots(PlotCase):
+    def test_fixed_points_figure(self):
+        self.assert_figure("fixed-points", "fixed_points.png", (12, 5.5), self.fixed_points)
+
+    def test_no_fixed_points(self):
+        self.assert_figure("fixed-points", "no_fixed_points.png", (12, 5.5), self.no_fixed_points)
+
+
+class BadInput(PlotCase):
+    def test_a_file_of_another_kind(self):
+        self.assert_refused("not a slipwalk scan file (slipwalk_file = 'walk')", "scan", self.walk)
+        self.assert_refused("not a slipwalk walk file", "walk", self.scan)
+        self.assert_refused("not a slipwalk fixed_points file", "scan", self.scan, "--fixed-points", self.scan)
+
+    def test_missing_and_non_hdf5_files(self):
+        self.assert_refused("no such file", "walk", os.path.join(self.dir, "missing.h5"))
+        text = os.path.join(self.dir, "text.h5")
+        with open(text, "w") as f:
+            f.write("not hdf5\n")
+        self.assert_refused("not an HDF5 file", "fixed-points", text)
+
+    def test_missing_output_directory_and_bad_options(self):
+        done = self.plot("walk", self.walk, "-o", os.path.join(self.dir, "no", "such", "walk.png"))
+        self.assertEqual(done.returncode, 1)
+        self.assertIn("does not exist", done.stderr)
+        self.assert_refused("--dpi must be between", "walk", self.walk, "--dpi", "0")
+        self.assert_refused("invalid choice", "histogram", self.scan)
+        self.assert_refused("invalid int value", "status", self.scan, "--y0-index", "two")
+
+
+if __name__ == "__main__":
+    unittest.main()
