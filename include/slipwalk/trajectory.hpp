@@ -41,6 +41,7 @@ struct WalkSpec {
   double max_stride_time = 5.0;   ///< a run with no VLO for this long ends in `timeout` [s]
   int sample_every = 1;           ///< a trajectory sample every this many RK4 steps, and at events
 
+  /// The walker's settings: its goal is `steps` touchdowns, with no limit on strides.
   WalkSettings settings() const { return {model, touchdown_angle, rules, dt, max_stride_time, {0, steps}}; }
 };
 
