@@ -29,8 +29,7 @@ struct ModelParameters {
   double gravity = 9.81;      ///< g [m/s^2]
 };
 
-/// A problem with the parameters in one line, or an empty string when they are valid: m, k
-/// and l0 positive and finite, g non-negative and finite.
+/// A problem with the parameters in one line, or an empty string when they are valid.
 inline std::string validate(const ModelParameters& p) {
   const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
   if (!positive(p.mass)) return "mass must be positive and finite";

@@ -137,15 +137,6 @@ inline WalkSettings walk_settings(const ScanSpec& spec, double alpha, double dt,
 
 } // namespace detail
 
-/// Makes the RK4 walkers of a scan. Another integrator's factory (the CVODE cross-check) returns
-/// its own walker type with the same interface: run(observer), run(), status(), strides(),
-/// steps(), time(), max_energy_error(), integration_steps().
-struct Rk4Walkers {
-  Walker operator()(const WalkSettings& settings, double energy, VloState start) const {
-    return Walker(settings, energy, start);
-  }
-};
-
 /// Runs configuration `n` (flat index) and writes its slots of `r`.
 template <class Walkers = Rk4Walkers>
 void run_configuration(const ScanSpec& spec, std::int64_t n, ScanResults& r, const Walkers& walkers = {}) {
