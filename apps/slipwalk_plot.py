@@ -46,8 +46,8 @@ FIGURE_SIZES = {
 SCHEMAS = {"scan": 1, "walk": 1, "fixed_points": 1}
 
 LEG_COLOURS = ("tab:blue", "tab:orange")
-STABLE_STYLE = dict(marker="o", color="tab:green", edgecolor="black", linewidth=0.6, s=60, zorder=5)
-UNSTABLE_STYLE = dict(marker="X", color="tab:red", edgecolor="black", linewidth=0.6, s=70, zorder=5)
+STABLE_STYLE = dict(marker="o", color="tab:green", edgecolor="black", linewidth=0.5, s=32, zorder=5)
+UNSTABLE_STYLE = dict(marker="X", color="tab:red", edgecolor="black", linewidth=0.5, s=36, zorder=5)
 
 
 class PlotError(Exception):
@@ -265,7 +265,7 @@ def plot_scan(args):
             for ax, (u, v) in zip(projections, (("E", "alpha"), ("E", "y0"), ("alpha", "y0"))):
                 ax.scatter(fixed[u][mask], fixed[v][mask], **style)
             legend.append(plt.Line2D([], [], linestyle="", marker=style["marker"], color=style["color"],
-                                     markeredgecolor="black", markersize=8,
+                                     markeredgecolor="black", markersize=6,
                                      label=f"{int(mask.sum())} {name} fixed points (y0 = y*)"))
         if len(fp) == 0:
             legend.append(Patch(color="none", label="no fixed points found"))

@@ -39,5 +39,5 @@ set(SLIPWALK_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with matplotlib, h5p
 foreach(group ScanPlots StatusPlots WalkPlots FixedPointPlots BadInput)
   add_test(NAME "plots: ${group}" COMMAND ${SLIPWALK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plots/test_plots.py -v ${group})
   set_tests_properties("plots: ${group}" PROPERTIES ENVIRONMENT
-    "SLIPWALK_SCAN_GRID=$<TARGET_FILE:scan_grid>;SLIPWALK_WALK=$<TARGET_FILE:walk>;SLIPWALK_PLOT=${PROJECT_SOURCE_DIR}/apps/slipwalk_plot.py;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/matplotlib")
+    "SLIPWALK_SCAN_GRID=$<TARGET_FILE:scan_grid>;SLIPWALK_FIND_FIXED_POINTS=$<TARGET_FILE:find_fixed_points>;SLIPWALK_WALK=$<TARGET_FILE:walk>;SLIPWALK_PLOT=${PROJECT_SOURCE_DIR}/apps/slipwalk_plot.py;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/matplotlib")
 endforeach()

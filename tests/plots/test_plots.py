@@ -1,10 +1,10 @@
 """apps/slipwalk_plot.py as a user runs it, headless: each figure from a tiny scan made with
 scan_grid, a short walk made with walk, and small fixed_points.h5 files written here (one with
-no fixed points), checked by its PNG header's pixel size; what the figures select, checked
+no fixed points) or by find_fixed_points from the tiny scan, checked by its PNG header's pixel size; what the figures select, checked
 against the apps' own counts; and bad input refused in one line with no file written.
 
 Run by ctest (tests/CMakeLists.txt) with the paths of the apps and the script in the
-environment: SLIPWALK_SCAN_GRID, SLIPWALK_WALK, SLIPWALK_PLOT.
+environment: SLIPWALK_SCAN_GRID, SLIPWALK_FIND_FIXED_POINTS, SLIPWALK_WALK, SLIPWALK_PLOT.
 """
 import importlib.util
 import os
@@ -20,6 +20,7 @@ import h5py
 import numpy as np
 
 SCAN_GRID = os.environ["SLIPWALK_SCAN_GRID"]
+FIND_FIXED_POINTS = os.environ["SLIPWALK_FIND_FIXED_POINTS"]
 WALK = os.environ["SLIPWALK_WALK"]
 PLOT = os.environ["SLIPWALK_PLOT"]
 
@@ -200,6 +201,19 @@ class FixedPointPlots(PlotCase):
 
     def test_no_fixed_points(self):
         self.assert_figure("fixed-points", "no_fixed_points.png", (12, 5.5), self.no_fixed_points)
+
+    def test_the_fixed_points_find_fixed_points_writes(self):
+        path = os.path.join(self.dir, "found.h5")
+        found = subprocess.run([FIND_FIXED_POINTS, self.scan, "-o", path], capture_output=True, text=True,
+                               check=True)
+        # Its summary: "N fixed points: S stable, U unstable (...)"
+        count, stable = map(int, re.search(r"(\d+) fixed points: (\d+) stable", found.stdout).groups())
+        fp = load_plot_module().FixedPoints(path)
+        self.assertEqual(len(fp), count)
+        self.assertEqual(int(fp.stable.sum()), stable)
+        self.assertTrue(np.all(fp.stable == (fp.max_modulus < 1.0)))
+        self.assert_figure("fixed-points", "found.png", (12, 5.5), path)
+        self.assert_figure("scan", "scan_found.png", (12, 9), self.scan, "--fixed-points", path)
 
 
 class BadInput(PlotCase):
