@@ -98,11 +98,11 @@ struct TrajectoryEvent {
 /// Everything one walk gives.
 struct WalkResult {
   Status status = Status::running;
-  double end_time = 0.0; ///< [s]
-  int steps = 0;         ///< touchdowns
-  int strides = 0;       ///< VLOs after the start
-  double max_energy_error = 0.0;
-  std::int64_t integration_steps = 0;
+  double end_time = 0.0;                 ///< [s]
+  int steps = 0;                         ///< touchdowns
+  int strides = 0;                       ///< VLOs after the start
+  double max_energy_error = 0.0;         ///< largest |E(t) - E0| / E0 at step ends and events
+  std::int64_t integration_steps = 0;    ///< RK4 steps, the partial steps to events included
   std::vector<TrajectoryEvent> events;   ///< in time order, the start first and the end last
   std::vector<TrajectorySample> samples; ///< empty unless asked for
 };
