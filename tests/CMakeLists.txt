@@ -13,7 +13,8 @@ function(slipwalk_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
-slipwalk_test(unit_tests SOURCES unit/grid.cpp unit/walker.cpp unit/config.cpp LIBRARIES slipwalk_io)
+slipwalk_test(unit_tests SOURCES unit/grid.cpp unit/walker.cpp unit/config.cpp unit/trajectory.cpp
+              LIBRARIES slipwalk_io)
 slipwalk_test(numeric_tests SOURCES numeric/rk4_order.cpp numeric/event_location.cpp numeric/energy.cpp
                              numeric/stride_map.cpp)
 
@@ -25,7 +26,18 @@ add_executable(make_regression_reference regression/make_reference.cpp)
 target_link_libraries(make_regression_reference PRIVATE slipwalk::core)
 slipwalk_target_flags(make_regression_reference)
 
-slipwalk_test(app_tests SOURCES apps/scan_grid_app.cpp apps/find_fixed_points_app.cpp LIBRARIES slipwalk_io)
+slipwalk_test(app_tests SOURCES apps/scan_grid_app.cpp apps/find_fixed_points_app.cpp apps/walk_app.cpp
+              LIBRARIES slipwalk_io)
 target_compile_definitions(app_tests PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE:scan_grid>"
-                                             SLIPWALK_FIND_FIXED_POINTS="$<TARGET_FILE:find_fixed_points>")
-add_dependencies(app_tests scan_grid find_fixed_points)
+                                             SLIPWALK_FIND_FIXED_POINTS="$<TARGET_FILE:find_fixed_points>"
+                                             SLIPWALK_WALK="$<TARGET_FILE:walk>")
+add_dependencies(app_tests scan_grid find_fixed_points walk)
+
+# The plotting script, run headless by Python's unittest on files the apps make; a ctest test
+# per test class of tests/plots/test_plots.py.
+set(SLIPWALK_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with matplotlib, h5py, numpy and xarray")
+foreach(group ScanPlots StatusPlots WalkPlots FixedPointPlots BadInput)
+  add_test(NAME "plots: ${group}" COMMAND ${SLIPWALK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plots/test_plots.py -v ${group})
+  set_tests_properties("plots: ${group}" PROPERTIES ENVIRONMENT
+    "SLIPWALK_SCAN_GRID=$<TARGET_FILE:scan_grid>;SLIPWALK_FIND_FIXED_POINTS=$<TARGET_FILE:find_fixed_points>;SLIPWALK_WALK=$<TARGET_FILE:walk>;SLIPWALK_PLOT=${PROJECT_SOURCE_DIR}/apps/slipwalk_plot.py;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/matplotlib")
+endforeach()
