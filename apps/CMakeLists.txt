@@ -4,3 +4,14 @@ foreach(app scan_grid find_fixed_points walk)
   target_link_libraries(${app} PRIVATE slipwalk_io)
   slipwalk_target_flags(${app})
 endforeach()
+
+# Not a test: prints how fast the scan, its kernel and the seed pipeline run (README, Performance).
+# With Boost's headers (optional), it also times a straightforward Boost.Odeint loop beside ours.
+add_executable(slipwalk_benchmark slipwalk_benchmark.cpp)
+target_link_libraries(slipwalk_benchmark PRIVATE slipwalk_io)
+slipwalk_target_flags(slipwalk_benchmark)
+find_package(Boost 1.74 QUIET)
+if(Boost_FOUND)
+  target_compile_definitions(slipwalk_benchmark PRIVATE SLIPWALK_WITH_ODEINT)
+  target_link_libraries(slipwalk_benchmark PRIVATE Boost::headers)
+endif()

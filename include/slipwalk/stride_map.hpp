@@ -18,7 +18,11 @@
 #include <array>
 #include <cmath>
 #include <complex>
+#include <cstddef>
+#include <optional>
+#include <type_traits>
 
+#include <slipwalk/lockstep.hpp>
 #include <slipwalk/walker.hpp>
 
 namespace slipwalk {
@@ -64,20 +68,56 @@ struct StrideJacobian {
   Eigen::Matrix2d matrix = Eigen::Matrix2d::Zero();
 };
 
+namespace detail {
+struct MapJob {
+  Walker walker;
+  NextVlo observer;
+};
+} // namespace detail
+
+/// P at each of `zs`: RK4 walkers in one lockstep batch, other walkers one after the other.
+template <std::size_t N, class Walkers = Rk4Walkers>
+std::array<Stride, N> strides(const WalkSettings& settings, double energy, const std::array<VloState, N>& zs,
+                              const Walkers& walkers = {}) {
+  std::array<Stride, N> out{};
+  if constexpr (std::is_same_v<Walkers, Rk4Walkers>) {
+    WalkSettings one = settings;
+    one.goal = {1, 0};
+    std::size_t next = 0;
+    Lockstep<static_cast<int>(N), detail::MapJob>::run(
+        [&](std::optional<detail::MapJob>& job) {
+          if (next == N) return false;
+          job.emplace(Walker(one, energy, zs[next]), detail::NextVlo{&out[next]});
+          ++next;
+          return true;
+        },
+        [&](detail::MapJob& job) {
+          const std::size_t i = static_cast<std::size_t>(job.observer.out - out.data());
+          out[i].status = job.walker.status();
+        });
+  } else {
+    for (std::size_t i = 0; i < N; ++i) out[i] = stride(settings, energy, zs[i], walkers);
+  }
+  return out;
+}
+
+/// dP/dz at z by central differences with step h (in m for y, m/s for vy); `ok` is false where
+/// a stride of the stencil fails. The four strides of the stencil run as one lockstep batch.
 template <class Walkers = Rk4Walkers>
 StrideJacobian stride_jacobian(const WalkSettings& settings, double energy, VloState z, double h,
                                const Walkers& walkers = {}) {
   StrideJacobian j;
+  const std::array<VloState, 4> stencil{VloState{z.y + h, z.vy}, VloState{z.y - h, z.vy},
+                                        VloState{z.y, z.vy + h}, VloState{z.y, z.vy - h}};
+  const std::array<Stride, 4> p = strides(settings, energy, stencil, walkers);
+  for (const Stride& s : p) {
+    if (s.status != Status::ok) return j;
+  }
   for (int column = 0; column < 2; ++column) {
-    VloState plus = z;
-    VloState minus = z;
-    (column == 0 ? plus.y : plus.vy) += h;
-    (column == 0 ? minus.y : minus.vy) -= h;
-    const Stride a = stride(settings, energy, plus, walkers);
-    const Stride b = stride(settings, energy, minus, walkers);
-    if (a.status != Status::ok || b.status != Status::ok) return j;
-    j.matrix(0, column) = (a.next.y - b.next.y) / (2.0 * h);
-    j.matrix(1, column) = (a.next.vy - b.next.vy) / (2.0 * h);
+    const Stride& plus = p[2 * column];
+    const Stride& minus = p[2 * column + 1];
+    j.matrix(0, column) = (plus.next.y - minus.next.y) / (2.0 * h);
+    j.matrix(1, column) = (plus.next.vy - minus.next.vy) / (2.0 * h);
   }
   j.ok = true;
   return j;

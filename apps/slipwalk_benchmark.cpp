@@ -1,0 +1,282 @@
+// slipwalk_benchmark: the speed of the scan, its kernel and the whole seed pipeline, in figures.
+// Not a test: it asserts nothing, it measures. Each figure is the median of several runs, and
+// the comparisons (lockstep against one walker at a time, against a Boost.Odeint loop, 1 thread
+// against all) are ratios within one run of this program, since the machine may be shared.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <slipwalk/fixed_points.hpp>
+#include <slipwalk/scan.hpp>
+
+#include "cli.hpp"
+
+#ifdef SLIPWALK_WITH_ODEINT
+#include <boost/numeric/odeint.hpp>
+#endif
+
+namespace {
+
+using namespace slipwalk;
+
+struct Timing {
+  double wall;
+  double cpu;
+};
+
+/// Median wall and CPU seconds of `repeats` calls of f.
+Timing median_time(int repeats, const std::function<void()>& f) {
+  std::vector<double> wall, cpu;
+  for (int i = 0; i < repeats; ++i) {
+    const std::clock_t c0 = std::clock();
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    cpu.push_back(double(std::clock() - c0) / CLOCKS_PER_SEC);
+  }
+  std::sort(wall.begin(), wall.end());
+  std::sort(cpu.begin(), cpu.end());
+  return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
+}
+
+std::string first_line_with(const char* path, const std::string& key) {
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(key, 0) == 0)
+      return line.substr(line.find(':') == std::string::npos ? 0 : line.find(':') + 2);
+  }
+  return "?";
+}
+
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string one, five, fifteen;
+  in >> one >> five >> fifteen;
+  return one + " " + five + " " + fifteen;
+}
+
+double peak_rss_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;
+}
+
+std::size_t bytes_of(const ScanResults& r) {
+  const auto b = [](const auto& v) { return v.size() * sizeof(v[0]); };
+  return b(r.status) + b(r.strides_completed) + b(r.y_vlo) + b(r.vy_vlo) + b(r.t_vlo) + b(r.step_length) +
+         b(r.energy_error) + b(r.t_end) + b(r.integration_steps) + b(r.steps_survived) + b(r.survival_status);
+}
+
+/// Makes the compiler keep the computation of `v` (which nothing else reads).
+template <class T>
+void keep(const T& v) {
+  asm volatile("" : : "g"(&v) : "memory");
+}
+
+/// ns per RK4 step of the step kernel alone (no events): one walker's, or a pack of `L` lanes'.
+template <class T>
+double kernel_ns(bool double_support, int steps, int repeats) {
+  const LegConstants legs{ModelParameters{}};
+  const T lead(0.3);
+  const T trail(-0.3);
+  const auto f = [&](const State<T>& s) {
+    const LegPull<T> a = leg_pull(s, lead, legs, false);
+    if (!double_support) return State<T>{s.vx, s.vy, a.ax, a.ay - legs.gravity};
+    const LegPull<T> b = leg_pull(s, trail, legs, false);
+    return State<T>{s.vx, s.vy, a.ax + b.ax, a.ay + b.ay - legs.gravity};
+  };
+  const State<T> s{T(0.0), T(0.95), T(1.0), T(0.0)};
+  const Timing t = median_time(repeats, [&] {
+    State<T> x = s;
+    State<T> k = f(x);
+    for (int i = 0; i < steps; ++i) {
+      x = rk4_step(f, x, k, 1e-4);
+      k = f(x);
+    }
+    keep(x);
+  });
+  int lanes = 1;
+  if constexpr (!std::is_same_v<T, double>) lanes = int(T::size());
+  return t.wall * 1e9 / (double(steps) * lanes);
+}
+
+#ifdef SLIPWALK_WITH_ODEINT
+/// The scan as a straightforward Boost.Odeint program does it: one configuration at a time,
+/// runge_kutta4's do_step, transitions taken at the first step past each guard. Returns RK4
+/// steps. It is a speed baseline only (its transitions are the seed's energy-gaining ones).
+std::int64_t odeint_scan(const ScanSpec& spec) {
+  using Vec = std::array<double, 4>;
+  boost::numeric::odeint::runge_kutta4<Vec> stepper;
+  const ModelParameters& p = spec.model;
+  std::int64_t total = 0;
+  for (std::int64_t n = 0; n < spec.grid.size(); ++n) {
+    const GridIndex g = spec.grid.unflat(n);
+    const double alpha = spec.grid.alpha.value(g.alpha);
+    const double y0 = spec.grid.y0(g.alpha, g.y0, p.leg_length);
+    const double e = spec.grid.energy.value(g.energy);
+    const double v2 = 2.0 * (e - vlo_potential(p, y0)) / p.mass;
+    if (v2 < 0.0) continue;
+    Vec x{0.0, y0, std::sqrt(v2), 0.0};
+    double lead = 0.0, trail = 0.0, t = 0.0;
+    int phase = 1, vlos = 0; // 0 single before VLO, 1 single after, 2 double
+    const auto rhs = [&](const Vec& s, Vec& d, double) {
+      const auto pull = [&](double toe, double& ax, double& ay) {
+        const double dx = s[0] - toe, l = std::sqrt(dx * dx + s[1] * s[1]);
+        const double f = std::max(p.stiffness * (p.leg_length - l), 0.0) / (p.mass * l);
+        ax += f * dx;
+        ay += f * s[1];
+      };
+      d = {s[2], s[3], 0.0, -p.gravity};
+      pull(lead, d[2], d[3]);
+      if (phase == 2) pull(trail, d[2], d[3]);
+    };
+    while (vlos < spec.strides && t < 10.0) {
+      stepper.do_step(rhs, x, t, spec.dt);
+      t += spec.dt;
+      ++total;
+      if (x[2] < 0.0 || x[1] < 0.0 || x[1] > p.leg_length) break;
+      if (phase == 0 && x[0] >= lead) {
+        ++vlos;
+        phase = 1;
+      } else if (phase == 1 && x[1] <= p.leg_length * std::sin(alpha)) {
+        trail = lead;
+        lead = x[0] + p.leg_length * std::cos(alpha);
+        phase = 2;
+      } else if (phase == 2 && std::hypot(x[0] - trail, x[1]) >= p.leg_length) {
+        phase = 0;
+      } else if (phase == 2 && x[0] > lead) {
+        break;
+      }
+    }
+  }
+  return total;
+}
+#endif
+
+} // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Benchmark of the scan, its kernel and the seed pipeline; prints medians.",
+               "slipwalk_benchmark"};
+  configure_app(app);
+  int repeats = 5;
+  bool million = false;
+  app.add_option("--repeats", repeats, "runs of each measurement (the median is printed)")
+      ->capture_default_str();
+  app.add_flag("--million", million, "also a 100 x 100 x 100 grid: memory and time at scale");
+  if (const int code = parse_command_line(app, argc, argv); code >= 0) return code;
+  if (repeats < 1) {
+    std::fprintf(stderr, "slipwalk_benchmark: error: --repeats must be at least 1\n");
+    return 1;
+  }
+  const int cores = detail::omp_max_threads();
+  std::printf("slipwalk_benchmark: %s, %d threads, load average at start %s\n",
+              first_line_with("/proc/cpuinfo", "model name").c_str(), cores, load_average().c_str());
+
+  const ScanSpec spec; // the seed's scan
+  ScanResults r(spec);
+  run_scan(spec, 0, spec.grid.size(), r);
+  const ScanSummary summary = summarize(spec, r);
+  const double steps = double(summary.integration_steps);
+  std::printf(
+      "\nseed scan: %lld configurations, %lld completed 2 strides, %.0f RK4 steps (stride runs and "
+      "survival tests), %d repeats, medians\n",
+      static_cast<long long>(spec.grid.size()), static_cast<long long>(summary.completed), steps, repeats);
+  std::printf("  %-34s %9s %9s %12s %14s\n", "", "wall [s]", "CPU [s]", "ns/RK4 step", "configs/s");
+  const auto line = [&](const char* what, Timing t, int threads) {
+    std::printf("  %-34s %9.3f %9.3f %12.1f %14.0f\n", what, t.wall, t.cpu, t.wall * threads * 1e9 / steps,
+                spec.grid.size() / t.wall);
+  };
+  const Timing one_at_a_time = median_time(repeats, [&] {
+    ScanResults x(spec);
+    for (std::int64_t n = 0; n < spec.grid.size(); ++n) run_configuration(spec, n, x);
+  });
+  line("one walker at a time, 1 thread", one_at_a_time, 1);
+  const Timing lockstep_1 = median_time(repeats, [&] {
+    ScanResults x(spec);
+    run_scan(spec, 0, spec.grid.size(), x, {1, {}});
+  });
+  line("lockstep (run_scan), 1 thread", lockstep_1, 1);
+  const Timing lockstep_all = median_time(repeats, [&] {
+    ScanResults x(spec);
+    run_scan(spec, 0, spec.grid.size(), x, {cores, {}});
+  });
+  const std::string all = "lockstep (run_scan), " + std::to_string(cores) + " threads";
+  line(all.c_str(), lockstep_all, cores);
+  std::printf(
+      "  lockstep / one at a time, 1 thread: %.2fx faster; parallel efficiency on %d threads: %.0f %%\n",
+      one_at_a_time.wall / lockstep_1.wall, cores, 100.0 * lockstep_1.wall / (cores * lockstep_all.wall));
+#ifdef SLIPWALK_WITH_ODEINT
+  {
+    ScanSpec strides_only;
+    strides_only.survival_steps = 0;
+    std::int64_t odeint_steps = 0;
+    const Timing odeint = median_time(repeats, [&] { odeint_steps = odeint_scan(strides_only); });
+    ScanResults y(strides_only);
+    const Timing ours = median_time(repeats, [&] {
+      y = ScanResults(strides_only);
+      run_scan(strides_only, 0, strides_only.grid.size(), y, {1, {}});
+    });
+    const double our_steps = double(summarize(strides_only, y).integration_steps);
+    const double odeint_ns = odeint.wall * 1e9 / double(odeint_steps);
+    const double our_ns = ours.wall * 1e9 / our_steps;
+    std::printf(
+        "\n2-stride scan, 1 thread: a Boost.Odeint runge_kutta4 loop %.3f s, %lld steps, %.1f ns/step; "
+        "slipwalk %.3f s, %.0f steps, %.1f ns/step: %.2fx less time per step\n",
+        odeint.wall, static_cast<long long>(odeint_steps), odeint_ns, ours.wall, our_steps, our_ns,
+        odeint_ns / our_ns);
+  }
+#endif
+
+  using Pack = std::experimental::fixed_size_simd<double, detail::kLanes>;
+  constexpr int kKernelSteps = 2000000;
+  std::printf("\nRK4 step kernel (no events), ns per step and trajectory, 1 thread:\n");
+  std::printf("  %-22s %10.1f single support %10.1f double support\n", "one trajectory",
+              kernel_ns<double>(false, kKernelSteps, repeats),
+              kernel_ns<double>(true, kKernelSteps, repeats));
+  std::printf("  %-22s %10.1f single support %10.1f double support\n",
+              (std::to_string(detail::kLanes) + " lanes in lockstep").c_str(),
+              kernel_ns<Pack>(false, kKernelSteps / detail::kLanes, repeats),
+              kernel_ns<Pack>(true, kKernelSteps / detail::kLanes, repeats));
+
+  const Timing pipeline = median_time(repeats, [&] {
+    ScanResults x(spec);
+    run_scan(spec, 0, spec.grid.size(), x, {cores, {}});
+    const ScanFixedPoints fp = fixed_points_from_scan(spec, x, 1e-4);
+    if (fp.gaits.empty()) std::printf("no fixed points?\n");
+  });
+  const Timing fixed_points = median_time(repeats, [&] { fixed_points_from_scan(spec, r, 1e-4); });
+  std::printf(
+      "\nseed pipeline on %d threads (scan, survival test, fixed points at map dt 1e-4 s): %.3f s wall, "
+      "%.3f s CPU; of which fixed points %.3f s\n",
+      cores, pipeline.wall, pipeline.cpu, fixed_points.wall);
+  std::printf("results: %.0f bytes per configuration (%.1f MiB for the seed scan); peak RSS %.1f MiB\n",
+              double(bytes_of(r)) / double(r.size), bytes_of(r) / 1048576.0, peak_rss_mib());
+
+  if (million) {
+    ScanSpec big;
+    big.grid.energy.count = 100;
+    big.grid.alpha.count = 100;
+    big.grid.y0_fraction.count = 100;
+    ScanResults x(big);
+    const auto t0 = std::chrono::steady_clock::now();
+    run_scan(big, 0, big.grid.size(), x, {cores, {}});
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const ScanSummary s = summarize(big, x);
+    std::printf(
+        "\n100 x 100 x 100 grid on %d threads: %.2f s wall, %lld RK4 steps, %.1f ns/RK4 step per thread "
+        "(seed scan: %.1f); %.0f bytes per configuration (%.1f MiB); peak RSS %.1f MiB\n",
+        cores, wall, static_cast<long long>(s.integration_steps), wall * cores * 1e9 / s.integration_steps,
+        lockstep_all.wall * cores * 1e9 / steps, double(bytes_of(x)) / double(x.size),
+        bytes_of(x) / 1048576.0, peak_rss_mib());
+  }
+  std::printf("\nload average at end %s\n", load_average().c_str());
+  return 0;
+}
