@@ -64,10 +64,11 @@ void print_counts(const FixedPointsReport& r, std::int64_t completed) {
         r.newton.tolerance, static_cast<long long>(converged), r.candidates.size(), r.gaits.size());
   }
   std::printf(
-      "%zu fixed points: %lld stable, %lld unstable (rules %s, %s map dt %g s, difference step %g); %.2f s\n",
-      r.gaits.size(), static_cast<long long>(stable), static_cast<long long>(r.gaits.size() - stable),
-      std::string(rules_name(r.rules)).c_str(), r.integrator.c_str(), r.map_dt, r.newton.difference_step,
-      r.wall_seconds);
+      "%zu fixed point%s: %lld stable, %lld unstable (rules %s, %s map dt %g s, difference step %g); %.2f "
+      "s\n",
+      r.gaits.size(), r.gaits.size() == 1 ? "" : "s", static_cast<long long>(stable),
+      static_cast<long long>(r.gaits.size() - stable), std::string(rules_name(r.rules)).c_str(),
+      r.integrator.c_str(), r.map_dt, r.newton.difference_step, r.wall_seconds);
 }
 
 } // namespace
