@@ -118,7 +118,8 @@ struct VloRecorder {
   double* t;
   double* step_length;
 
-  void on_event(const Walker&, const Event& e) {
+  template <class AnyWalker>
+  void on_event(const AnyWalker&, const Event& e) {
     if (e.kind != EventKind::vlo) return;
     y[e.count] = e.state.y;
     vy[e.count] = e.state.vy;

@@ -30,6 +30,12 @@
 /// interpolant; the earliest root over all guards wins, the state is moved there by a partial
 /// RK4 step from the step's start, the reset is applied and integration goes on from there with
 /// full steps. Located so, a touchdown places a leg of length l0 to ~1e-12 m: no energy jump.
+/// With `locate_events` off, an event is instead taken at the end of the first step where its
+/// guard has fired, as the seed did; a touchdown then places a compressed leg.
+///
+/// The phase machine (phases, guards, resets, failures, goal) is PhaseMachine, written once for
+/// every integrator: Walker here integrates it with RK4, and the CVODE cross-check
+/// (src/cvode_walker.hpp) with CVODE and its own root finding.
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -106,6 +112,10 @@ struct WalkSettings {
   double dt = 5e-4;             ///< RK4 step [s]
   double max_stride_time = 5.0; ///< a run with no VLO for this long ends in `timeout` [s]
   Goal goal;
+  /// RK4 only: locate each event inside its step (true), or take it at the end of the first step
+  /// past its guard (false: the seed's way, kept for the step-size study). Unlocated, a step's
+  /// overshoot past an event is kept, so every leg is clipped at zero force (seed Eq. 5).
+  bool locate_events = true;
 };
 
 /// A state at a VLO: the stride map's coordinates. vx follows from the energy.
@@ -146,18 +156,29 @@ enum class Guard : std::int8_t {
   vlo_in_double_support
 };
 
+/// The guards of the current phase: its transition guard first, then its failure guards.
+struct ActiveGuards {
+  std::array<Guard, 6> guards;
+  int count;
+};
+
 /// An observer that observes nothing.
 struct NoObserver {};
 
-/// A run of the walker: construct at a VLO, then `run` it, or `step` it one RK4 step at a time.
+/// The phase machine of a run, for an integrator `Integrated` that derives from it (CRTP) and
+/// provides `template <class Observer> void step(Observer&)`: one integration step, beginning
+/// the run first if it has not begun, cut short at the first event in it, whose reset `apply`
+/// performs. Everything that decides what happens to the walker lives here: the phases, the
+/// guards that are active in each, their values, the resets, the entry checks and the goal.
 ///
 /// Observers are template parameters, so a scan compiles a no-op to nothing. An observer may
-/// have `void on_event(const Walker&, const Event&)` and `void on_step(const Walker&)` (called
-/// after each step, including steps cut short at an event); it needs neither.
-class Walker {
+/// have `void on_event(const Integrated&, const Event&)` and `void on_step(const Integrated&)`
+/// (called after each step, including steps cut short at an event); it needs neither.
+template <class Integrated>
+class PhaseMachine {
  public:
   /// Preconditions: settings validated (positive parameters and dt, 0 < alpha <= pi/2).
-  Walker(const WalkSettings& settings, double energy, VloState start)
+  PhaseMachine(const WalkSettings& settings, double energy, VloState start)
       : settings_(settings),
         legs_(settings.model),
         touchdown_height_(settings.model.leg_length * std::sin(settings.touchdown_angle)),
@@ -171,23 +192,14 @@ class Walker {
   /// Runs until the goal, a failure or a timeout; returns the final status.
   template <class Observer>
   Status run(Observer& observer) {
-    if (!started_) begin(observer);
-    while (status_ == Status::running) step(observer);
+    do static_cast<Integrated&>(*this).step(observer);
+    while (status_ == Status::running);
     return status_;
   }
 
   Status run() {
     NoObserver none;
     return run(none);
-  }
-
-  /// One RK4 step, cut short at the first event in it. Does nothing once the run has ended.
-  template <class Observer>
-  void step(Observer& observer) {
-    if (!started_) begin(observer);
-    if (status_ != Status::running) return;
-    const State<> end = rk4_step(derivative_fn(), s_, f_, settings_.dt);
-    finish_step(end, evaluate(end), observer);
   }
 
   Status status() const { return status_; }
@@ -198,8 +210,6 @@ class Walker {
   double trail_toe() const { return trail_toe_; } ///< meaningful in double support [m]
   int strides() const { return strides_; }        ///< VLOs after the start
   int steps() const { return steps_; }            ///< touchdowns
-  /// RK4 steps taken, including the partial steps to events.
-  std::int64_t integration_steps() const { return rk4_steps_; }
   const WalkSettings& settings() const { return settings_; }
   double touchdown_height() const { return touchdown_height_; } ///< l0 sin(alpha) [m]
   /// Largest |E(t) - E0| / E0 seen at step ends and events so far.
@@ -233,11 +243,13 @@ class Walker {
   /// Derivative and leg lengths at `s` with the current contacts.
   Evaluation evaluate(const State<>& s) const {
     // Every leg whose unloading is a located event goes unclipped (see leg_pull): under the
-    // physical rules both legs, under the seed's the trailing one (its take-off).
-    const LegPull<double> lead = leg_pull(s, lead_toe_, legs_, settings_.rules == Rules::seed);
+    // physical rules both legs, under the seed's the trailing one (its take-off). Unlocated,
+    // the overshoot is kept, so every leg is clipped.
+    const bool unlocated = !settings_.locate_events;
+    const LegPull<double> lead = leg_pull(s, lead_toe_, legs_, settings_.rules == Rules::seed || unlocated);
     Evaluation e{{s.vx, s.vy, lead.ax, lead.ay - legs_.gravity}, lead.length, 0.0};
     if (phase_ == Phase::double_support) {
-      const LegPull<double> trail = leg_pull(s, trail_toe_, legs_, false);
+      const LegPull<double> trail = leg_pull(s, trail_toe_, legs_, unlocated);
       e.derivative.vx = lead.ax + trail.ax;
       e.derivative.vy = lead.ay + trail.ay - legs_.gravity;
       e.trail_length = trail.length;
@@ -261,49 +273,16 @@ class Walker {
     return 1.0;
   }
 
-  /// Completes a step whose end state `end` (after settings().dt) and its evaluation the caller
-  /// computed: accepts it, or locates the first event in it and applies its reset. `step` is
-  /// this after an RK4 step; the scan's lockstep batch computes `end` for many walkers at once.
-  template <class Observer>
-  void finish_step(const State<>& end, const Evaluation& e, Observer& observer) {
-    ++rk4_steps_;
-    const ActiveGuards active = active_guards();
-    Guard first{};
-    double first_tau = 0.0;
-    bool any = false;
-    for (int i = 0; i < active.count; ++i) {
-      const Guard g = active.guards[i];
-      const double value = guard_value(g, end, e);
-      const bool fired = is_transition(g) ? armed_ && value <= 0.0 : value < 0.0;
-      if (!fired) continue;
-      const double tau = locate(g, end, e, value);
-      if (!any || tau < first_tau) {
-        first = g;
-        first_tau = tau;
-        any = true;
-      }
-    }
-    if (!any) {
-      t_ += settings_.dt;
-      s_ = end;
-      f_ = e.derivative;
-      track_energy(e);
-      if (!armed_ && guard_value(transition_guard(), s_, e) > 0.0) armed_ = true;
-      if (t_ - last_vlo_time_ > settings_.max_stride_time) finish(Status::timeout, observer);
-    } else {
-      s_ = rk4_step(derivative_fn(), s_, f_, first_tau);
-      t_ += first_tau;
-      apply(first, observer);
-    }
-    if constexpr (requires { observer.on_step(*this); }) observer.on_step(*this);
+  /// The guards of the current phase; a failure guard fires where it is negative, the
+  /// transition guard where it is not positive after having been positive in the phase.
+  ActiveGuards active_guards() const {
+    ActiveGuards a{{transition_guard(), Guard::backward, Guard::fell, Guard::jumped}, 4};
+    if (phase_ == Phase::double_support) a.guards[a.count++] = Guard::vlo_in_double_support;
+    if (settings_.rules == Rules::physical) a.guards[a.count++] = Guard::flight;
+    return a;
   }
 
- private:
-  struct ActiveGuards {
-    std::array<Guard, 6> guards;
-    int count;
-  };
-
+ protected:
   static constexpr bool is_transition(Guard g) {
     return g == Guard::vlo || g == Guard::touchdown || g == Guard::takeoff;
   }
@@ -317,32 +296,14 @@ class Walker {
     return Guard::vlo;
   }
 
-  ActiveGuards active_guards() const {
-    ActiveGuards a{{transition_guard(), Guard::backward, Guard::fell, Guard::jumped}, 4};
-    if (phase_ == Phase::double_support) a.guards[a.count++] = Guard::vlo_in_double_support;
-    if (settings_.rules == Rules::physical) a.guards[a.count++] = Guard::flight;
-    return a;
-  }
-
-  auto derivative_fn() const {
-    return [this](const State<>& s) { return evaluate(s).derivative; };
-  }
-
-  /// Time of g's zero after the step's start, on the step's cubic Hermite interpolant.
-  double locate(Guard g, const State<>& end, const Evaluation& e, double end_value) const {
-    const HermiteStep step{s_, f_, end, e.derivative, settings_.dt};
-    const auto along = [&](double tau) {
-      const State<> p = step.at(tau);
-      return guard_value(g, p, evaluate(p));
-    };
-    const double start_value = guard_value(g, s_, evaluate(s_));
-    return find_crossing(along, 0.0, start_value, settings_.dt, end_value);
-  }
+  /// No VLO for longer than max_stride_time: checked at each step's end.
+  bool timed_out() const { return t_ - last_vlo_time_ > settings_.max_stride_time; }
 
   template <class Observer>
   void emit(Observer& observer, EventKind kind, double toe, double step_length, int count) {
-    if constexpr (requires { observer.on_event(*this, Event{}); }) {
-      observer.on_event(*this, Event{kind, t_, s_, toe, step_length, count, status_});
+    const Integrated& self = static_cast<const Integrated&>(*this);
+    if constexpr (requires { observer.on_event(self, Event{}); }) {
+      observer.on_event(self, Event{kind, t_, s_, toe, step_length, count, status_});
     }
   }
 
@@ -455,18 +416,91 @@ class Walker {
 
   double t_ = 0.0;
   State<> s_{};
-  State<> f_{}; ///< derivative at s_ with the current contacts
+  State<> f_{}; ///< derivative at s_ with the current contacts (RK4's first stage)
   double lead_toe_ = 0.0;
   double trail_toe_ = 0.0;
   Phase phase_ = Phase::single_after_vlo;
   Status status_ = Status::running;
   bool started_ = false;
-  bool armed_ = false;
+  bool armed_ = false; ///< the transition guard has been positive in this phase
   int strides_ = 0;
   int steps_ = 0;
   double last_vlo_toe_ = 0.0;
   double last_vlo_time_ = 0.0;
   double max_energy_error_ = 0.0;
+};
+
+/// A run of the walker integrated with fixed-step RK4 and located events: construct at a VLO,
+/// then `run` it, or `step` it one RK4 step at a time.
+class Walker : public PhaseMachine<Walker> {
+ public:
+  using PhaseMachine::PhaseMachine;
+
+  /// One RK4 step, cut short at the first event in it. Does nothing once the run has ended.
+  template <class Observer>
+  void step(Observer& observer) {
+    if (!started_) begin(observer);
+    if (status_ != Status::running) return;
+    const State<> end = rk4_step(derivative_fn(), s_, f_, settings_.dt);
+    finish_step(end, evaluate(end), observer);
+  }
+
+  /// RK4 steps taken, including the partial steps to events.
+  std::int64_t integration_steps() const { return rk4_steps_; }
+
+  /// Completes a step whose end state `end` (after settings().dt) and its evaluation the caller
+  /// computed: accepts it, or locates the first event in it and applies its reset. `step` is
+  /// this after an RK4 step; the scan's lockstep batch computes `end` for many walkers at once.
+  template <class Observer>
+  void finish_step(const State<>& end, const Evaluation& e, Observer& observer) {
+    ++rk4_steps_;
+    const ActiveGuards active = active_guards();
+    Guard first{};
+    double first_tau = 0.0;
+    bool any = false;
+    for (int i = 0; i < active.count; ++i) {
+      const Guard g = active.guards[i];
+      const double value = guard_value(g, end, e);
+      const bool fired = is_transition(g) ? armed_ && value <= 0.0 : value < 0.0;
+      if (!fired) continue;
+      const double tau = settings_.locate_events ? locate(g, end, e, value) : settings_.dt;
+      if (!any || tau < first_tau) {
+        first = g;
+        first_tau = tau;
+        any = true;
+      }
+    }
+    if (!any) {
+      t_ += settings_.dt;
+      s_ = end;
+      f_ = e.derivative;
+      track_energy(e);
+      if (!armed_ && guard_value(transition_guard(), s_, e) > 0.0) armed_ = true;
+      if (timed_out()) finish(Status::timeout, observer);
+    } else {
+      s_ = rk4_step(derivative_fn(), s_, f_, first_tau);
+      t_ += first_tau;
+      apply(first, observer);
+    }
+    if constexpr (requires { observer.on_step(*this); }) observer.on_step(*this);
+  }
+
+ private:
+  auto derivative_fn() const {
+    return [this](const State<>& s) { return evaluate(s).derivative; };
+  }
+
+  /// Time of g's zero after the step's start, on the step's cubic Hermite interpolant.
+  double locate(Guard g, const State<>& end, const Evaluation& e, double end_value) const {
+    const HermiteStep step{s_, f_, end, e.derivative, settings_.dt};
+    const auto along = [&](double tau) {
+      const State<> p = step.at(tau);
+      return guard_value(g, p, evaluate(p));
+    };
+    const double start_value = guard_value(g, s_, evaluate(s_));
+    return find_crossing(along, 0.0, start_value, settings_.dt, end_value);
+  }
+
   std::int64_t rk4_steps_ = 0;
 };
 
