@@ -16,6 +16,17 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(HDF5 REQUIRED COMPONENTS C HL)
 find_package(CLI11 2.1 REQUIRED CONFIG)
 find_package(tomlplusplus 3 REQUIRED CONFIG)
+# The CVODE cross-check is optional: on where SUNDIALS is found. We link only its serial
+# targets; Debian's config also declares PETSc and hypre targets that name MPI::MPI_C without
+# finding MPI, which is harmless as long as nothing links them.
+if(NOT DEFINED SLIPWALK_WITH_CVODE OR SLIPWALK_WITH_CVODE)
+  find_package(SUNDIALS 6.4 CONFIG QUIET COMPONENTS cvode nvecserial sunnonlinsolfixedpoint)
+endif()
+option(SLIPWALK_WITH_CVODE "Build the SUNDIALS CVODE cross-check" ${SUNDIALS_FOUND})
+if(SLIPWALK_WITH_CVODE AND NOT SUNDIALS_FOUND)
+  message(FATAL_ERROR "SLIPWALK_WITH_CVODE needs SUNDIALS 6.4 or later (Debian: libsundials-dev)")
+endif()
+message(STATUS "CVODE cross-check (SLIPWALK_WITH_CVODE): ${SLIPWALK_WITH_CVODE}")
 
 # The header-only core: the model, RK4, events, walker, stride map, grid and scan driver.
 add_library(slipwalk_core INTERFACE)

@@ -8,6 +8,7 @@
 #include "cli.hpp"
 #include "config.hpp"
 #include "error.hpp"
+#include "integrators.hpp"
 #include "output_file.hpp"
 #include "progress.hpp"
 #include "scan_file.hpp"
@@ -28,11 +29,14 @@ void add_axis_options(CLI::App& app, Overrides<ScanSpec>& o, const std::string& 
 
 void print_summary(const ScanRun& run, const ScanSummary& s, const std::string& output) {
   const ScanSpec& spec = run.spec;
+  const bool cvode = run.integrator.name == "cvode";
+  char survival_dt[48] = ""; // CVODE's survival test has the stride run's tolerances
+  if (!cvode) std::snprintf(survival_dt, sizeof survival_dt, " dt %g s,", spec.survival_dt);
   std::printf(
-      "scan_grid: %lld configurations, rules %s, %s dt %g s, %d strides; survival test dt %g s, up to "
-      "%d touchdowns; %d threads\n",
+      "scan_grid: %lld configurations, rules %s, %s, %d strides; survival test%s up to %d touchdowns; %d "
+      "threads\n",
       static_cast<long long>(s.configurations), std::string(rules_name(spec.rules)).c_str(),
-      run.integrator.c_str(), spec.dt, spec.strides, spec.survival_dt, spec.survival_steps, run.threads);
+      describe(run.integrator, spec.dt).c_str(), spec.strides, survival_dt, spec.survival_steps, run.threads);
   std::printf("  completed %d strides: %lld of %lld\n", spec.strides, static_cast<long long>(s.completed),
               static_cast<long long>(s.configurations));
   std::printf("  status:\n");
@@ -49,8 +53,7 @@ void print_summary(const ScanRun& run, const ScanSummary& s, const std::string& 
   }
   std::printf("  largest relative energy error: %.3g over completed runs, %.3g over all\n",
               s.max_energy_error_completed, s.max_energy_error);
-  std::printf("  %s steps: %lld\n", run.integrator == "rk4" ? "RK4" : run.integrator.c_str(),
-              static_cast<long long>(s.integration_steps));
+  std::printf("  %s steps: %lld\n", cvode ? "CVODE" : "RK4", static_cast<long long>(s.integration_steps));
   std::printf("  wall time: %.3f s, %.0f configurations/s\n", run.wall_seconds,
               run.wall_seconds > 0 ? s.configurations / run.wall_seconds : 0.0);
   std::printf("  wrote %s\n", output.c_str());
@@ -78,6 +81,17 @@ int main(int argc, char** argv) {
   CLI::Option* rules_option =
       app.add_option("--rules", rules, "rule set: physical or seed")->default_str("physical");
   app.add_flag("-q,--quiet", quiet, "no progress line on stderr");
+  Integrator integrator;
+  app.add_option("--integrator", integrator.name, "rk4, or cvode for the cross-check (where built)")
+      ->capture_default_str();
+  CLI::Option* cvode_options[] = {
+      app.add_option("--rtol", integrator.cvode.relative_tolerance, "CVODE's relative tolerance")
+          ->capture_default_str(),
+      app.add_option("--atol", integrator.cvode.absolute_tolerance, "CVODE's absolute tolerance [m, m/s]")
+          ->capture_default_str(),
+      app.add_option("--max-step", integrator.cvode.max_step,
+                     "CVODE's largest step [s], 0 for none (a grazing event shorter than a step goes unseen)")
+          ->capture_default_str()};
 
   Overrides<ScanSpec> o;
   add_axis_options(app, o, "energy", "energy axis [J]", [](ScanSpec& s) -> Axis& { return s.grid.energy; });
@@ -102,17 +116,24 @@ int main(int argc, char** argv) {
     o.apply(spec);
     if (rules_option->count() > 0) spec.rules = parse_rules(rules);
     if (const std::string problem = validate(spec); !problem.empty()) throw Error(problem);
+    if (const std::string problem = validate(integrator); !problem.empty()) throw Error(problem);
+    for (const CLI::Option* option : cvode_options) {
+      if (integrator.name != "cvode" && option->count() > 0) {
+        throw Error(option->get_name() + " applies to --integrator cvode only");
+      }
+    }
     if (threads_option->count() > 0 && threads < 1) {
       throw Error("--threads must be at least 1, got " + std::to_string(threads));
     }
     check_output_path(output, overwrite);
     install_interrupt_handler();
 
-    ScanRun run{spec, "rk4", 0, spec.grid.size(), 0.0, threads > 0 ? threads : detail::omp_max_threads()};
+    ScanRun run{
+        spec, integrator, 0, spec.grid.size(), 0.0, threads > 0 ? threads : detail::omp_max_threads()};
     ScanResults results(spec);
     Progress progress("scan_grid", run.end - run.begin, !quiet);
     const auto start = std::chrono::steady_clock::now();
-    const bool complete = run_scan(spec, run.begin, run.end, results,
+    const bool complete = run_scan(integrator, spec, run.begin, run.end, results,
                                    {run.threads, [&](std::int64_t done) { return progress(done); }});
     progress.finish();
     run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -1,4 +1,5 @@
-# Compiled parts that touch C libraries: HDF5 files, configuration files, provenance.
+# Compiled parts that touch C libraries: HDF5 files, configuration files, provenance, and the
+# optional CVODE walker.
 
 set(revision_header ${CMAKE_CURRENT_BINARY_DIR}/generated/slipwalk_revision.hpp)
 add_custom_target(slipwalk_revision
@@ -7,9 +8,19 @@ add_custom_target(slipwalk_revision
   BYPRODUCTS ${revision_header}
   COMMENT "Recording the git revision")
 
+# The CVODE walker: only the .cpp sees SUNDIALS, so its users need no SUNDIALS include.
+if(SLIPWALK_WITH_CVODE)
+  add_library(slipwalk_cvode STATIC cvode_walker.cpp)
+  target_include_directories(slipwalk_cvode PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(slipwalk_cvode PUBLIC slipwalk::core
+                                       PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunnonlinsolfixedpoint)
+  slipwalk_target_flags(slipwalk_cvode)
+endif()
+
 add_library(slipwalk_io STATIC
   config.cpp
   h5.cpp
+  integrators.cpp
   output_file.cpp
   progress.cpp
   provenance.cpp
@@ -20,4 +31,8 @@ target_include_directories(slipwalk_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5
 target_compile_definitions(slipwalk_io PUBLIC ${HDF5_DEFINITIONS})
 target_link_libraries(slipwalk_io PUBLIC slipwalk::core ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES}
                                          CLI11::CLI11 PRIVATE tomlplusplus::tomlplusplus)
+target_compile_definitions(slipwalk_io PRIVATE SLIPWALK_WITH_CVODE=$<BOOL:${SLIPWALK_WITH_CVODE}>)
 slipwalk_target_flags(slipwalk_io)
+if(SLIPWALK_WITH_CVODE)
+  target_link_libraries(slipwalk_io PUBLIC slipwalk_cvode)
+endif()

@@ -59,7 +59,12 @@ void write_scan_file(const std::string& path, const ScanRun& run, const ScanResu
   h5::write_attribute(root, "title", std::string("slipwalk scan of the bipedal spring-mass walker"));
   write_provenance(root, provenance);
   h5::write_attribute(root, "rules", std::string(rules_name(spec.rules)));
-  h5::write_attribute(root, "integrator", run.integrator);
+  h5::write_attribute(root, "integrator", run.integrator.name);
+  if (run.integrator.name == "cvode") {
+    h5::write_attribute(root, "rtol", run.integrator.cvode.relative_tolerance);
+    h5::write_attribute(root, "atol", run.integrator.cvode.absolute_tolerance);
+    h5::write_attribute(root, "max_step", run.integrator.cvode.max_step);
+  }
   h5::write_attribute(root, "mass", spec.model.mass);
   h5::write_attribute(root, "leg_length", spec.model.leg_length);
   h5::write_attribute(root, "stiffness", spec.model.stiffness);
@@ -145,7 +150,11 @@ ScanFile read_scan_file(const std::string& path) {
   if (const std::string problem = validate(run.spec); !problem.empty()) {
     throw Error(path + ": its configuration is invalid: " + problem);
   }
-  run.integrator = file.string_attribute("integrator");
+  run.integrator.name = file.string_attribute("integrator");
+  if (run.integrator.name == "cvode") {
+    run.integrator.cvode = {file.double_attribute("rtol"), file.double_attribute("atol"),
+                            file.double_attribute("max_step")};
+  }
   run.begin = file.int_attribute("index_begin");
   run.end = file.int_attribute("index_end");
   run.threads = static_cast<int>(file.int_attribute("threads"));

@@ -7,6 +7,7 @@
 
 #include <slipwalk/scan.hpp>
 
+#include "integrators.hpp"
 #include "provenance.hpp"
 
 namespace slipwalk {
@@ -17,8 +18,8 @@ inline constexpr std::int64_t kScanSchemaVersion = 1;
 /// What a scan file holds besides the results: how they were made.
 struct ScanRun {
   ScanSpec spec;
-  std::string integrator = "rk4"; ///< "rk4" or "cvode"
-  std::int64_t begin = 0;         ///< the index range computed, [begin, end)
+  Integrator integrator;
+  std::int64_t begin = 0; ///< the index range computed, [begin, end)
   std::int64_t end = 0;
   double wall_seconds = 0.0;
   int threads = 1;

@@ -61,13 +61,16 @@ enum class Status : std::int8_t {
   flight = 5,
   vlo_in_double_support = 6,
   timeout = 7,
-  running = 8, ///< in progress; never written to a file
+  integration_failed = 8, ///< the integrator could not go on (CVODE's tests failed); never RK4
+  running = 9,            ///< in progress; never written to a file
 };
 
 /// The statuses a finished run can have, in value order: the `flag_values` of the files.
-inline constexpr std::array<Status, 9> kFileStatuses{
-    Status::not_run, Status::ok,     Status::invalid_energy,        Status::backward, Status::fell,
-    Status::jumped,  Status::flight, Status::vlo_in_double_support, Status::timeout};
+inline constexpr std::array<Status, 10> kFileStatuses{Status::not_run,        Status::ok,
+                                                      Status::invalid_energy, Status::backward,
+                                                      Status::fell,           Status::jumped,
+                                                      Status::flight,         Status::vlo_in_double_support,
+                                                      Status::timeout,        Status::integration_failed};
 
 constexpr std::string_view status_name(Status s) {
   switch (s) {
@@ -80,6 +83,7 @@ constexpr std::string_view status_name(Status s) {
   case Status::flight: return "flight";
   case Status::vlo_in_double_support: return "vlo_in_double_support";
   case Status::timeout: return "timeout";
+  case Status::integration_failed: return "integration_failed";
   case Status::running: return "running";
   }
   return "unknown";

@@ -31,7 +31,7 @@ TEST_CASE("scan_grid smoke test: a tiny grid to a file that reads back", "[app][
   const ScanFile f = read_scan_file(out);
   CHECK(f.run.spec.grid.size() == 36);
   CHECK(f.run.spec.grid.energy.min == 810.0);
-  CHECK(f.run.integrator == "rk4");
+  CHECK(f.run.integrator.name == "rk4");
   // The file holds what the library computes for the same spec.
   ScanResults direct(f.run.spec);
   run_scan(f.run.spec, 0, direct.size, direct);

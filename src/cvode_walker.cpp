@@ -1,0 +1,199 @@
+#include "cvode_walker.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include <new>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+namespace slipwalk {
+namespace detail {
+namespace {
+
+/// The SUNDIALS context of this thread. A context serves one thread at a time; the walkers a
+/// thread runs one after another share it, and it lives as long as the thread.
+class ThreadContext {
+ public:
+  ThreadContext() {
+    if (SUNContext_Create(nullptr, &context_) != 0) throw std::bad_alloc();
+  }
+  ~ThreadContext() { SUNContext_Free(&context_); }
+  ThreadContext(const ThreadContext&) = delete;
+  ThreadContext& operator=(const ThreadContext&) = delete;
+  SUNContext get() const { return context_; }
+
+ private:
+  SUNContext context_ = nullptr;
+};
+
+SUNContext thread_context() {
+  thread_local ThreadContext context;
+  return context.get();
+}
+
+/// Setting CVODE up fails only on a programming error or when memory runs out: an exception.
+void check(int flag, const char* call) {
+  if (flag < 0) {
+    throw std::runtime_error(std::string("CVODE: ") + call + " failed: " + CVodeGetReturnFlagName(flag));
+  }
+}
+
+/// CVODE's failures while integrating reach the walker as return flags, which become its
+/// status; CVODE's own messages on stderr would only repeat them, from every thread.
+void ignore_message(int, const char*, const char*, char*, void*) {}
+
+State<> to_state(N_Vector v) {
+  const sunrealtype* p = N_VGetArrayPointer(v);
+  return {p[0], p[1], p[2], p[3]};
+}
+
+void store(const State<>& s, N_Vector v) {
+  sunrealtype* p = N_VGetArrayPointer(v);
+  p[0] = s.x;
+  p[1] = s.y;
+  p[2] = s.vx;
+  p[3] = s.vy;
+}
+
+/// CVODE watches as many root functions as a phase can have guards; those beyond the current
+/// phase's count stay at +1, which never crosses zero.
+constexpr int kRootFunctions = std::tuple_size_v<decltype(ActiveGuards::guards)>;
+
+int right_hand_side(sunrealtype, N_Vector y, N_Vector derivative, void* walker) {
+  store(static_cast<const CvodeWalker*>(walker)->evaluate(to_state(y)).derivative, derivative);
+  return 0;
+}
+
+int guard_values(sunrealtype, N_Vector y, sunrealtype* g, void* walker) {
+  const auto& w = *static_cast<const CvodeWalker*>(walker);
+  const State<> s = to_state(y);
+  const Evaluation e = w.evaluate(s);
+  const ActiveGuards active = w.active_guards();
+  for (int i = 0; i < kRootFunctions; ++i)
+    g[i] = i < active.count ? w.guard_value(active.guards[i], s, e) : 1.0;
+  return 0;
+}
+
+} // namespace
+
+/// One CVODE integrator with its state vector and nonlinear solver.
+class CvodeIntegrator {
+ public:
+  CvodeIntegrator(const CvodeWalker& walker, const CvodeOptions& options, double t, const State<>& s) {
+    const SUNContext context = thread_context();
+    y_ = N_VNew_Serial(4, context);
+    memory_ = CVodeCreate(CV_ADAMS, context);
+    if (y_ == nullptr || memory_ == nullptr) throw std::bad_alloc();
+    check(CVodeSetErrHandlerFn(memory_, ignore_message, nullptr), "CVodeSetErrHandlerFn");
+    store(s, y_);
+    check(CVodeInit(memory_, right_hand_side, t, y_), "CVodeInit");
+    check(CVodeSStolerances(memory_, options.relative_tolerance, options.absolute_tolerance),
+          "CVodeSStolerances");
+    if (options.max_step > 0.0) check(CVodeSetMaxStep(memory_, options.max_step), "CVodeSetMaxStep");
+    // Functional (fixed-point) iteration: no Jacobian, right for a non-stiff problem.
+    solver_ = SUNNonlinSol_FixedPoint(y_, 0, context);
+    if (solver_ == nullptr) throw std::bad_alloc();
+    check(CVodeSetNonlinearSolver(memory_, solver_), "CVodeSetNonlinearSolver");
+    // CVODE passes the walker back to the callbacks, which only read it.
+    check(CVodeSetUserData(memory_, const_cast<CvodeWalker*>(&walker)), "CVodeSetUserData");
+    check(CVodeRootInit(memory_, kRootFunctions, guard_values), "CVodeRootInit");
+    int decreasing[kRootFunctions];
+    for (int& d : decreasing) d = -1; // every guard is positive before its event
+    check(CVodeSetRootDirection(memory_, decreasing), "CVodeSetRootDirection");
+    // A guard that is zero at a phase's start (the half-open trigger) is expected, not a warning.
+    check(CVodeSetNoInactiveRootWarn(memory_), "CVodeSetNoInactiveRootWarn");
+  }
+
+  ~CvodeIntegrator() {
+    CVodeFree(&memory_);
+    if (solver_ != nullptr) SUNNonlinSolFree(solver_);
+    if (y_ != nullptr) N_VDestroy(y_);
+  }
+
+  CvodeIntegrator(const CvodeIntegrator&) = delete;
+  CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
+
+  /// Starts afresh at (t, s): a new phase has a new right-hand side and new guards.
+  void restart(double t, const State<>& s) {
+    earlier_steps_ = steps();
+    store(s, y_);
+    check(CVodeReInit(memory_, t, y_), "CVodeReInit");
+  }
+
+  /// One internal step towards `tout`; returns CVODE's flag and where it stopped.
+  int step(double tout, double& t, State<>& s) {
+    sunrealtype reached = 0.0;
+    const int flag = CVode(memory_, tout, y_, &reached, CV_ONE_STEP);
+    t = reached;
+    s = to_state(y_);
+    return flag;
+  }
+
+  /// The first root function that CVODE's last root return reported.
+  int first_root() const {
+    int found[kRootFunctions] = {};
+    check(CVodeGetRootInfo(memory_, found), "CVodeGetRootInfo");
+    for (int i = 0; i < kRootFunctions; ++i) {
+      if (found[i] != 0) return i;
+    }
+    throw std::logic_error("CVODE: a root return with no root");
+  }
+
+  std::int64_t steps() const {
+    long count = 0;
+    check(CVodeGetNumSteps(memory_, &count), "CVodeGetNumSteps");
+    return earlier_steps_ + count;
+  }
+
+ private:
+  N_Vector y_ = nullptr;
+  void* memory_ = nullptr;
+  SUNNonlinearSolver solver_ = nullptr;
+  std::int64_t earlier_steps_ = 0; ///< before the last restart
+};
+
+} // namespace detail
+
+namespace {
+
+WalkSettings located(WalkSettings settings) {
+  settings.locate_events = true; // CVODE always locates its roots; the legs are clipped as then
+  return settings;
+}
+
+} // namespace
+
+CvodeWalker::CvodeWalker(const WalkSettings& settings, double energy, VloState start, CvodeOptions options)
+    : PhaseMachine(located(settings), energy, start), options_(options) {}
+
+CvodeWalker::~CvodeWalker() = default;
+
+std::int64_t CvodeWalker::integration_steps() const { return cvode_ ? cvode_->steps() : 0; }
+
+void CvodeWalker::restart() {
+  if (cvode_) {
+    cvode_->restart(t_, s_);
+  } else {
+    cvode_ = std::make_unique<detail::CvodeIntegrator>(*this, options_, t_, s_);
+  }
+}
+
+CvodeWalker::Advance CvodeWalker::advance() {
+  Advance a{Advance::Kind::step, t_, s_, Guard::vlo};
+  // In one-step mode CVODE takes `tout` only for the direction and scale of its first step.
+  const int flag = cvode_->step(t_ + settings_.max_stride_time, a.t, a.state);
+  if (flag == CV_ROOT_RETURN) {
+    a.kind = Advance::Kind::root;
+    a.guard = active_guards().guards[cvode_->first_root()];
+  } else if (flag < 0) {
+    a.kind = Advance::Kind::failure;
+    cvode_flag_ = flag;
+  }
+  return a;
+}
+
+} // namespace slipwalk

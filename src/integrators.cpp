@@ -1,0 +1,48 @@
+#include "integrators.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace slipwalk {
+
+bool cvode_built() { return SLIPWALK_WITH_CVODE != 0; }
+
+std::string validate(const Integrator& integrator) {
+  if (integrator.name == "rk4") return {};
+  if (integrator.name != "cvode") return "unknown integrator '" + integrator.name + "' (choose rk4 or cvode)";
+  if (!cvode_built()) {
+    return "this build has no CVODE (install SUNDIALS and configure with -DSLIPWALK_WITH_CVODE=ON)";
+  }
+  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  const CvodeOptions& o = integrator.cvode;
+  if (!positive(o.relative_tolerance)) return "rtol must be positive and finite";
+  if (!positive(o.absolute_tolerance)) return "atol must be positive and finite";
+  if (!(o.max_step == 0.0 || positive(o.max_step)))
+    return "max step must be positive and finite, or 0 for none";
+  return {};
+}
+
+std::string describe(const Integrator& integrator, double dt) {
+  char text[96];
+  if (integrator.name == "cvode") {
+    const CvodeOptions& o = integrator.cvode;
+    const int n =
+        std::snprintf(text, sizeof text, "cvode rtol %g atol %g", o.relative_tolerance, o.absolute_tolerance);
+    if (o.max_step > 0.0) std::snprintf(text + n, sizeof text - n, " max step %g s", o.max_step);
+  } else {
+    std::snprintf(text, sizeof text, "%s dt %g s", integrator.name.c_str(), dt);
+  }
+  return text;
+}
+
+bool run_scan(const Integrator& integrator, const ScanSpec& spec, std::int64_t begin, std::int64_t end,
+              ScanResults& results, const ScanOptions& options) {
+#if SLIPWALK_WITH_CVODE
+  if (integrator.name == "cvode") {
+    return run_scan(spec, begin, end, results, options, CvodeWalkers{integrator.cvode});
+  }
+#endif
+  return run_scan(spec, begin, end, results, options, Rk4Walkers{});
+}
+
+} // namespace slipwalk

@@ -1,0 +1,36 @@
+#pragma once
+/// \file
+/// The apps' choice of integrator for the walkers: the core's RK4 (at the spec's dt, events
+/// located), or CVODE where this build has it (SLIPWALK_WITH_CVODE). Only integrators.cpp
+/// knows whether it has; the apps ask it.
+#include <cstdint>
+#include <string>
+
+#include <slipwalk/scan.hpp>
+
+#include "cvode_walker.hpp"
+
+namespace slipwalk {
+
+/// An integrator by name, with CVODE's options (unused by RK4).
+struct Integrator {
+  std::string name = "rk4"; ///< "rk4" or "cvode"
+  CvodeOptions cvode;
+};
+
+/// Whether this build has the CVODE walker.
+bool cvode_built();
+
+/// A problem with `integrator` in one line, or an empty string when it is valid: "rk4", or
+/// "cvode" in a build with CVODE, with positive, finite tolerances and a finite max_step >= 0.
+std::string validate(const Integrator& integrator);
+
+/// "rk4 dt <dt> s" or "cvode rtol <rtol> atol <atol>[ max step <h> s]", for reports; `dt` [s]
+/// is RK4's step.
+std::string describe(const Integrator& integrator, double dt);
+
+/// run_scan (scan.hpp) with the walkers of `integrator`, which must be valid.
+bool run_scan(const Integrator& integrator, const ScanSpec& spec, std::int64_t begin, std::int64_t end,
+              ScanResults& results, const ScanOptions& options);
+
+} // namespace slipwalk
