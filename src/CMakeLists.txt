@@ -24,6 +24,7 @@ add_library(slipwalk_io STATIC
   output_file.cpp
   progress.cpp
   provenance.cpp
+  scan_compare.cpp
   scan_file.cpp)
 add_dependencies(slipwalk_io slipwalk_revision)
 target_include_directories(slipwalk_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS}

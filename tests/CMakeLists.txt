@@ -13,7 +13,8 @@ function(slipwalk_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
-slipwalk_test(unit_tests SOURCES unit/grid.cpp unit/walker.cpp unit/config.cpp LIBRARIES slipwalk_io)
+slipwalk_test(unit_tests SOURCES unit/grid.cpp unit/walker.cpp unit/config.cpp unit/scan_compare.cpp
+              LIBRARIES slipwalk_io)
 slipwalk_test(numeric_tests SOURCES numeric/rk4_order.cpp numeric/event_location.cpp numeric/energy.cpp)
 
 slipwalk_test(regression_tests SOURCES regression/seed_subset.cpp)
@@ -24,6 +25,8 @@ add_executable(make_regression_reference regression/make_reference.cpp)
 target_link_libraries(make_regression_reference PRIVATE slipwalk::core)
 slipwalk_target_flags(make_regression_reference)
 
-slipwalk_test(app_tests SOURCES apps/scan_grid_app.cpp LIBRARIES slipwalk_io)
-target_compile_definitions(app_tests PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE:scan_grid>")
-add_dependencies(app_tests scan_grid)
+slipwalk_test(app_tests SOURCES apps/scan_grid_app.cpp apps/compare_scans_app.cpp LIBRARIES slipwalk_io)
+target_compile_definitions(app_tests PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE:scan_grid>"
+                                             SLIPWALK_COMPARE_SCANS="$<TARGET_FILE:compare_scans>"
+                                             SLIPWALK_WITH_CVODE=$<BOOL:${SLIPWALK_WITH_CVODE}>)
+add_dependencies(app_tests scan_grid compare_scans)

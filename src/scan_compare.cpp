@@ -1,0 +1,80 @@
+#include "scan_compare.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "error.hpp"
+
+namespace slipwalk {
+namespace {
+
+bool same(const Axis& a, const Axis& b) { return a.min == b.min && a.max == b.max && a.count == b.count; }
+
+/// What makes configuration n of one scan the same configuration as n of the other.
+std::string difference_in_kind(const ScanSpec& a, const ScanSpec& b) {
+  if (!same(a.grid.energy, b.grid.energy)) return "energy axes";
+  if (!same(a.grid.alpha, b.grid.alpha)) return "alpha axes";
+  if (!same(a.grid.y0_fraction, b.grid.y0_fraction)) return "y0 axes";
+  if (a.model.mass != b.model.mass || a.model.leg_length != b.model.leg_length ||
+      a.model.stiffness != b.model.stiffness || a.model.gravity != b.model.gravity) {
+    return "model parameters";
+  }
+  if (a.strides != b.strides) return "numbers of strides";
+  return {};
+}
+
+int status_row(Status s) { return static_cast<int>(s) + 1; } // kFileStatuses starts at not_run = -1
+
+/// Takes record entries [first, last] of configuration n into `largest`.
+void compare_records(const std::vector<double>& a, const std::vector<double>& b, std::int64_t n,
+                     int per_configuration, int first, int last, LargestDifference& largest) {
+  for (int k = first; k <= last; ++k) {
+    const std::int64_t at = n * per_configuration + k;
+    const double difference = std::fabs(b[at] - a[at]);
+    if (largest.index < 0 || difference > largest.difference) {
+      largest.difference = difference;
+      largest.index = n;
+      largest.entry = k;
+      largest.a = a[at];
+      largest.b = b[at];
+    }
+  }
+}
+
+void locate(const ScanSpec& spec, LargestDifference& d) {
+  if (d.index < 0) return;
+  const GridIndex g = spec.grid.unflat(d.index);
+  d.energy = spec.grid.energy.value(g.energy);
+  d.alpha = spec.grid.alpha.value(g.alpha);
+  d.y0 = spec.grid.y0(g.alpha, g.y0, spec.model.leg_length);
+}
+
+} // namespace
+
+ScanComparison compare_scans(const ScanFile& a, const ScanFile& b) {
+  const ScanSpec& spec = a.run.spec;
+  if (const std::string what = difference_in_kind(spec, b.run.spec); !what.empty()) {
+    throw Error("the scans are not of the same configurations: their " + what + " differ");
+  }
+  const ScanResults& ra = a.results;
+  const ScanResults& rb = b.results;
+  const int strides = spec.strides;
+  ScanComparison c;
+  c.configurations = ra.size;
+  for (std::int64_t n = 0; n < ra.size; ++n) {
+    ++c.statuses[status_row(ra.status[n])][status_row(rb.status[n])];
+    if (ra.status[n] != rb.status[n]) ++c.status_differs;
+    if (ra.status[n] != Status::ok || rb.status[n] != Status::ok) continue;
+    ++c.both_completed;
+    if (ra.steps_survived[n] != rb.steps_survived[n]) ++c.survival_differs;
+    compare_records(ra.y_vlo, rb.y_vlo, n, strides + 1, 1, strides, c.y_vlo);
+    compare_records(ra.vy_vlo, rb.vy_vlo, n, strides + 1, 1, strides, c.vy_vlo);
+    compare_records(ra.t_vlo, rb.t_vlo, n, strides + 1, 1, strides, c.t_vlo);
+    compare_records(ra.step_length, rb.step_length, n, strides, 0, strides - 1, c.step_length);
+  }
+  for (LargestDifference* d : {&c.y_vlo, &c.vy_vlo, &c.t_vlo, &c.step_length}) locate(spec, *d);
+  if (c.step_length.index >= 0) ++c.step_length.entry; // stride numbers count from 1
+  return c;
+}
+
+} // namespace slipwalk
