@@ -30,10 +30,13 @@ namespace slipwalk {
 struct CvodeOptions {
   double relative_tolerance = 1e-10; ///< rtol
   double absolute_tolerance = 1e-12; ///< atol [m, m/s]
-  /// Largest step [s], 0 for none. Root finding sees the guards' signs at step ends only, so a
-  /// guard that dips below zero and back within one step (a grazing event) goes unseen; capped
-  /// at RK4's dt, CVODE sees what RK4 sees.
-  double max_step = 0.0;
+  /// Largest step [s], 0 for none. CVODE samples the right-hand side and the guards' signs at
+  /// its steps only. In a seed-rule flight the solution is a parabola, the error estimate
+  /// vanishes and the steps grow until one crosses a whole stance (the clipped leg's force is
+  /// never sampled): 10 ms, a few percent of a stance, prevents that. A guard that dips below
+  /// zero and back within one step (a grazing event) still goes unseen; capped at RK4's dt,
+  /// CVODE sees what RK4 sees.
+  double max_step = 0.01;
 };
 
 namespace detail {
