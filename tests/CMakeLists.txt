@@ -30,3 +30,8 @@ target_compile_definitions(app_tests PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE:s
                                              SLIPWALK_COMPARE_SCANS="$<TARGET_FILE:compare_scans>"
                                              SLIPWALK_WITH_CVODE=$<BOOL:${SLIPWALK_WITH_CVODE}>)
 add_dependencies(app_tests scan_grid compare_scans)
+
+# The CVODE cross-check, where built.
+if(SLIPWALK_WITH_CVODE)
+  slipwalk_test(cvode_tests SOURCES cross/cvode_walker.cpp LIBRARIES slipwalk_cvode)
+endif()
