@@ -8,9 +8,10 @@ add_custom_target(slipwalk_revision
   BYPRODUCTS ${revision_header}
   COMMENT "Recording the git revision")
 
-# The CVODE walker: only the .cpp sees SUNDIALS, so its users need no SUNDIALS include.
+# The CVODE walker and what needs it: only cvode_walker.cpp sees SUNDIALS, so its users need no
+# SUNDIALS include.
 if(SLIPWALK_WITH_CVODE)
-  add_library(slipwalk_cvode STATIC cvode_walker.cpp)
+  add_library(slipwalk_cvode STATIC cvode_walker.cpp step_size_study.cpp)
   target_include_directories(slipwalk_cvode PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(slipwalk_cvode PUBLIC slipwalk::core
                                        PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunnonlinsolfixedpoint)

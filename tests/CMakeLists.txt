@@ -33,5 +33,8 @@ add_dependencies(app_tests scan_grid compare_scans)
 
 # The CVODE cross-check, where built.
 if(SLIPWALK_WITH_CVODE)
-  slipwalk_test(cvode_tests SOURCES cross/cvode_walker.cpp LIBRARIES slipwalk_cvode)
+  slipwalk_test(cvode_tests SOURCES cross/cvode_walker.cpp cross/step_size_study.cpp LIBRARIES slipwalk_cvode)
+  target_sources(app_tests PRIVATE apps/step_size_study_app.cpp)
+  target_compile_definitions(app_tests PRIVATE SLIPWALK_STEP_SIZE_STUDY="$<TARGET_FILE:step_size_study>")
+  add_dependencies(app_tests step_size_study)
 endif()
