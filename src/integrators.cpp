@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "error.hpp"
+
 namespace slipwalk {
 
 bool cvode_built() { return SLIPWALK_WITH_CVODE != 0; }
@@ -37,6 +39,7 @@ std::string describe(const Integrator& integrator, double dt) {
 
 bool run_scan(const Integrator& integrator, const ScanSpec& spec, std::int64_t begin, std::int64_t end,
               ScanResults& results, const ScanOptions& options) {
+  if (const std::string problem = validate(integrator); !problem.empty()) throw Error(problem);
 #if SLIPWALK_WITH_CVODE
   if (integrator.name == "cvode") {
     return run_scan(spec, begin, end, results, options, CvodeWalkers{integrator.cvode});

@@ -29,7 +29,7 @@ std::string validate(const Integrator& integrator);
 /// is RK4's step.
 std::string describe(const Integrator& integrator, double dt);
 
-/// run_scan (scan.hpp) with the walkers of `integrator`, which must be valid.
+/// run_scan (scan.hpp) with the walkers of `integrator`; throws Error if it is not valid.
 bool run_scan(const Integrator& integrator, const ScanSpec& spec, std::int64_t begin, std::int64_t end,
               ScanResults& results, const ScanOptions& options);
 
