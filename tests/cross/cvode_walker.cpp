@@ -8,6 +8,7 @@
 #include <slipwalk/grid.hpp>
 #include <slipwalk/scan.hpp>
 
+#include "../numeric/vertical_bounce.hpp"
 #include "../regression/reference.hpp"
 #include "cvode_walker.hpp"
 
@@ -39,23 +40,13 @@ struct TouchdownLegs {
 
 TEST_CASE("CVODE's touchdown on the vertical bounce matches the analytic crossing to its tolerance",
           "[cross][cvode][events]") {
-  // As in numeric/event_location.cpp: with exactly the start's potential energy the mass bounces
-  // vertically on leg 1, y(t) = y_eq + (y0 - y_eq) cos(w t), and touches down when y falls
-  // through l0 sin(alpha).
-  WalkSettings settings;
-  settings.touchdown_angle = std::asin(0.95);
-  settings.goal.steps = 1;
-  const ModelParameters& p = settings.model;
-  const double y0 = 0.99;
-  const double w = std::sqrt(p.stiffness / p.mass);
-  const double y_eq = p.leg_length - p.mass * p.gravity / p.stiffness;
-  const double h = p.leg_length * std::sin(settings.touchdown_angle);
-  const double analytic = std::acos((h - y_eq) / (y0 - y_eq)) / w;
+  const testing::VerticalBounce bounce = testing::vertical_bounce();
+  const double analytic = bounce.touchdown_time;
   for (double rtol : {1e-8, 1e-10, 1e-12}) {
     CvodeOptions options;
     options.relative_tolerance = rtol;
     options.absolute_tolerance = 1e-2 * rtol;
-    CvodeWalker walker(settings, vlo_potential(p, y0), {y0, 0.0}, options);
+    CvodeWalker walker(bounce.settings, bounce.energy, {bounce.y0, 0.0}, options);
     FirstTouchdown touchdown;
     CHECK(walker.run(touchdown) == Status::ok);
     INFO("rtol " << rtol << ": located " << touchdown.t << " s, analytic " << analytic << " s");

@@ -6,7 +6,11 @@
 #include <slipwalk/events.hpp>
 #include <slipwalk/walker.hpp>
 
+#include "vertical_bounce.hpp"
+
 using namespace slipwalk;
+using slipwalk::testing::vertical_bounce;
+using slipwalk::testing::VerticalBounce;
 
 TEST_CASE("find_crossing converges to the root of a cubic to machine precision", "[numeric][events]") {
   const auto g = [](double t) { return (0.3 - t) * (1.0 + t * t); };
@@ -44,23 +48,11 @@ struct FirstTouchdown {
 
 TEST_CASE("The located touchdown of the walker matches the analytic crossing to 1e-10 s",
           "[numeric][events][walker]") {
-  // With exactly the energy of the start VLO the mass has vx = 0 and bounces vertically on leg 1:
-  // y(t) = y_eq + (y0 - y_eq) cos(w t), w = sqrt(k/m), y_eq = l0 - m g / k. It touches down
-  // when y falls through l0 sin(alpha).
-  WalkSettings settings;
-  settings.touchdown_angle = std::asin(0.95);
-  settings.goal.steps = 1;
-  const ModelParameters& p = settings.model;
-  const double y0 = 0.99;
-  const double energy = vlo_potential(p, y0);
-  const double w = std::sqrt(p.stiffness / p.mass);
-  const double y_eq = p.leg_length - p.mass * p.gravity / p.stiffness;
-  const double h = p.leg_length * std::sin(settings.touchdown_angle);
-  const double analytic = std::acos((h - y_eq) / (y0 - y_eq)) / w;
-
+  VerticalBounce bounce = vertical_bounce();
+  const double analytic = bounce.touchdown_time;
   for (double dt : {1e-3, 5e-4, 1e-4}) {
-    settings.dt = dt;
-    Walker walker(settings, energy, {y0, 0.0});
+    bounce.settings.dt = dt;
+    Walker walker(bounce.settings, bounce.energy, {bounce.y0, 0.0});
     FirstTouchdown touchdown;
     CHECK(walker.run(touchdown) == Status::ok);
     INFO("dt = " << dt << ": located " << touchdown.t << " s, analytic " << analytic << " s");
