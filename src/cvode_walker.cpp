@@ -82,61 +82,67 @@ int guard_values(sunrealtype, N_Vector y, sunrealtype* g, void* walker) {
 
 /// One CVODE integrator with its state vector and nonlinear solver.
 class CvodeIntegrator {
+  /// The SUNDIALS objects, freed even when the constructor below throws half-way.
+  struct Objects {
+    N_Vector y = nullptr;
+    void* memory = nullptr;
+    SUNNonlinearSolver solver = nullptr;
+    Objects() = default;
+    Objects(const Objects&) = delete;
+    Objects& operator=(const Objects&) = delete;
+    ~Objects() {
+      CVodeFree(&memory);
+      if (solver != nullptr) SUNNonlinSolFree(solver);
+      if (y != nullptr) N_VDestroy(y);
+    }
+  };
+
  public:
   CvodeIntegrator(const CvodeWalker& walker, const CvodeOptions& options, double t, const State<>& s) {
     const SUNContext context = thread_context();
-    y_ = N_VNew_Serial(4, context);
-    memory_ = CVodeCreate(CV_ADAMS, context);
-    if (y_ == nullptr || memory_ == nullptr) throw std::bad_alloc();
-    check(CVodeSetErrHandlerFn(memory_, ignore_message, nullptr), "CVodeSetErrHandlerFn");
-    store(s, y_);
-    check(CVodeInit(memory_, right_hand_side, t, y_), "CVodeInit");
-    check(CVodeSStolerances(memory_, options.relative_tolerance, options.absolute_tolerance),
+    sundials_.y = N_VNew_Serial(4, context);
+    sundials_.memory = CVodeCreate(CV_ADAMS, context);
+    if (sundials_.y == nullptr || sundials_.memory == nullptr) throw std::bad_alloc();
+    check(CVodeSetErrHandlerFn(sundials_.memory, ignore_message, nullptr), "CVodeSetErrHandlerFn");
+    store(s, sundials_.y);
+    check(CVodeInit(sundials_.memory, right_hand_side, t, sundials_.y), "CVodeInit");
+    check(CVodeSStolerances(sundials_.memory, options.relative_tolerance, options.absolute_tolerance),
           "CVodeSStolerances");
-    if (options.max_step > 0.0) check(CVodeSetMaxStep(memory_, options.max_step), "CVodeSetMaxStep");
+    if (options.max_step > 0.0) check(CVodeSetMaxStep(sundials_.memory, options.max_step), "CVodeSetMaxStep");
     // Functional (fixed-point) iteration: no Jacobian, right for a non-stiff problem.
-    solver_ = SUNNonlinSol_FixedPoint(y_, 0, context);
-    if (solver_ == nullptr) throw std::bad_alloc();
-    check(CVodeSetNonlinearSolver(memory_, solver_), "CVodeSetNonlinearSolver");
+    sundials_.solver = SUNNonlinSol_FixedPoint(sundials_.y, 0, context);
+    if (sundials_.solver == nullptr) throw std::bad_alloc();
+    check(CVodeSetNonlinearSolver(sundials_.memory, sundials_.solver), "CVodeSetNonlinearSolver");
     // CVODE passes the walker back to the callbacks, which only read it.
-    check(CVodeSetUserData(memory_, const_cast<CvodeWalker*>(&walker)), "CVodeSetUserData");
-    check(CVodeRootInit(memory_, kRootFunctions, guard_values), "CVodeRootInit");
+    check(CVodeSetUserData(sundials_.memory, const_cast<CvodeWalker*>(&walker)), "CVodeSetUserData");
+    check(CVodeRootInit(sundials_.memory, kRootFunctions, guard_values), "CVodeRootInit");
     int decreasing[kRootFunctions];
     for (int& d : decreasing) d = -1; // every guard is positive before its event
-    check(CVodeSetRootDirection(memory_, decreasing), "CVodeSetRootDirection");
+    check(CVodeSetRootDirection(sundials_.memory, decreasing), "CVodeSetRootDirection");
     // A guard that is zero at a phase's start (the half-open trigger) is expected, not a warning.
-    check(CVodeSetNoInactiveRootWarn(memory_), "CVodeSetNoInactiveRootWarn");
+    check(CVodeSetNoInactiveRootWarn(sundials_.memory), "CVodeSetNoInactiveRootWarn");
   }
-
-  ~CvodeIntegrator() {
-    CVodeFree(&memory_);
-    if (solver_ != nullptr) SUNNonlinSolFree(solver_);
-    if (y_ != nullptr) N_VDestroy(y_);
-  }
-
-  CvodeIntegrator(const CvodeIntegrator&) = delete;
-  CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
 
   /// Starts afresh at (t, s): a new phase has a new right-hand side and new guards.
   void restart(double t, const State<>& s) {
     earlier_steps_ = steps();
-    store(s, y_);
-    check(CVodeReInit(memory_, t, y_), "CVodeReInit");
+    store(s, sundials_.y);
+    check(CVodeReInit(sundials_.memory, t, sundials_.y), "CVodeReInit");
   }
 
   /// One internal step towards `tout`; returns CVODE's flag and where it stopped.
   int step(double tout, double& t, State<>& s) {
     sunrealtype reached = 0.0;
-    const int flag = CVode(memory_, tout, y_, &reached, CV_ONE_STEP);
+    const int flag = CVode(sundials_.memory, tout, sundials_.y, &reached, CV_ONE_STEP);
     t = reached;
-    s = to_state(y_);
+    s = to_state(sundials_.y);
     return flag;
   }
 
   /// The first root function that CVODE's last root return reported.
   int first_root() const {
     int found[kRootFunctions] = {};
-    check(CVodeGetRootInfo(memory_, found), "CVodeGetRootInfo");
+    check(CVodeGetRootInfo(sundials_.memory, found), "CVodeGetRootInfo");
     for (int i = 0; i < kRootFunctions; ++i) {
       if (found[i] != 0) return i;
     }
@@ -145,14 +151,12 @@ class CvodeIntegrator {
 
   std::int64_t steps() const {
     long count = 0;
-    check(CVodeGetNumSteps(memory_, &count), "CVodeGetNumSteps");
+    check(CVodeGetNumSteps(sundials_.memory, &count), "CVodeGetNumSteps");
     return earlier_steps_ + count;
   }
 
  private:
-  N_Vector y_ = nullptr;
-  void* memory_ = nullptr;
-  SUNNonlinearSolver solver_ = nullptr;
+  Objects sundials_;
   std::int64_t earlier_steps_ = 0; ///< before the last restart
 };
 
