@@ -1,5 +1,5 @@
 # Thin executables: parse arguments, call the library, report.
-foreach(app scan_grid find_fixed_points walk)
+foreach(app scan_grid find_fixed_points walk compare_scans)
   add_executable(${app} ${app}.cpp)
   target_link_libraries(${app} PRIVATE slipwalk_io)
   slipwalk_target_flags(${app})
@@ -14,4 +14,11 @@ find_package(Boost 1.74 QUIET)
 if(Boost_FOUND)
   target_compile_definitions(slipwalk_benchmark PRIVATE SLIPWALK_WITH_ODEINT)
   target_link_libraries(slipwalk_benchmark PRIVATE Boost::headers)
+endif()
+
+# Needs the CVODE reference.
+if(SLIPWALK_WITH_CVODE)
+  add_executable(step_size_study step_size_study.cpp)
+  target_link_libraries(step_size_study PRIVATE slipwalk_io)
+  slipwalk_target_flags(step_size_study)
 endif()

@@ -11,6 +11,7 @@
 #include "config.hpp"
 #include "error.hpp"
 #include "fixed_points_file.hpp"
+#include "integrators.hpp"
 #include "output_file.hpp"
 #include "scan_file.hpp"
 
@@ -33,12 +34,13 @@ VloState parse_guess(const std::string& text) {
 }
 
 /// Scan mode: the seed's criterion on the scan's grid, then Newton from each candidate.
-FixedPointsReport from_scan(const std::string& path, double map_dt, const NewtonOptions& newton) {
+FixedPointsReport from_scan(const std::string& path, const Integrator& integrator, double map_dt,
+                            const NewtonOptions& newton) {
   const ScanFile scan = read_scan_file(path);
   const ScanSpec& spec = scan.run.spec;
   if (spec.strides < 2) throw Error(path + ": the seed's criterion needs a scan of at least 2 strides");
-  FixedPointsReport report{"scan", spec.model, spec.rules, "rk4", map_dt, newton, path, {}, {}, 0.0};
-  const ScanFixedPoints found = fixed_points_from_scan(spec, scan.results, map_dt, newton);
+  FixedPointsReport report{"scan", spec.model, spec.rules, integrator, map_dt, newton, path, {}, {}, 0.0};
+  const ScanFixedPoints found = fixed_points_from_scan(integrator, spec, scan.results, map_dt, newton);
   report.gaits = found.gaits;
   for (std::size_t c = 0; c < found.candidates.size(); ++c) {
     const std::int64_t n = found.candidates[c];
@@ -64,11 +66,10 @@ void print_counts(const FixedPointsReport& r, std::int64_t completed) {
         r.newton.tolerance, static_cast<long long>(converged), r.candidates.size(), r.gaits.size());
   }
   std::printf(
-      "%zu fixed point%s: %lld stable, %lld unstable (rules %s, %s map dt %g s, difference step %g); %.2f "
-      "s\n",
+      "%zu fixed point%s: %lld stable, %lld unstable (rules %s, map by %s, difference step %g); %.2f s\n",
       r.gaits.size(), r.gaits.size() == 1 ? "" : "s", static_cast<long long>(stable),
       static_cast<long long>(r.gaits.size() - stable), std::string(rules_name(r.rules)).c_str(),
-      r.integrator.c_str(), r.map_dt, r.newton.difference_step, r.wall_seconds);
+      describe(r.integrator, r.map_dt).c_str(), r.newton.difference_step, r.wall_seconds);
 }
 
 } // namespace
@@ -91,6 +92,12 @@ int main(int argc, char** argv) {
   WalkSettings point;
   double energy = 0.0;
   NewtonOptions newton;
+  // Finite differences of a CVODE map amplify its tolerance-level noise by 1/h: tighter
+  // tolerances than a scan's keep the eigenvalues to 1e-5.
+  Integrator integrator;
+  integrator.cvode.relative_tolerance = 1e-12;
+  integrator.cvode.absolute_tolerance = 1e-14;
+  const IntegratorOptions integrator_options(app, integrator);
   app.add_option("scan", scan_path, "scan file written by scan_grid (scan mode)");
   CLI::Option* energy_option = app.add_option("--energy", energy, "energy [J] (point mode)");
   CLI::Option* alpha_option =
@@ -101,8 +108,12 @@ int main(int argc, char** argv) {
   Overrides<WalkSettings> model_options;
   add_model_options(app, model_options, [](WalkSettings& s) -> ModelParameters& { return s.model; });
   app.add_option("--map-dt", map_dt, "RK4 step of the stride map [s]")->capture_default_str();
-  app.add_option("--difference-step", newton.difference_step, "step of the Jacobian's central differences")
-      ->capture_default_str();
+  CLI::Option* difference_option =
+      app.add_option(
+             "--difference-step", newton.difference_step,
+             "step of the Jacobian's central differences [m, m/s] (1e-5 with cvode, whose map is smooth "
+             "only to its tolerance)")
+          ->capture_default_str();
   app.add_option("--tolerance", newton.tolerance, "Newton's tolerance on |P(z) - z|")->capture_default_str();
   CLI::Option* output_option =
       app.add_option("-o,--output", output, "output HDF5 file (scan mode: fixed_points.h5 unless given)");
@@ -123,6 +134,8 @@ int main(int argc, char** argv) {
     if (!point_mode && (rules_option->count() > 0 || !guesses.empty())) {
       throw Error("--rules and --guess are for point mode; a scan file brings its own rules");
     }
+    integrator_options.check();
+    if (integrator.name == "cvode" && difference_option->count() == 0) newton.difference_step = 1e-5;
     if (threads_option->count() > 0) {
       if (threads < 1) throw Error("--threads must be at least 1, got " + std::to_string(threads));
       omp_set_num_threads(threads);
@@ -143,11 +156,11 @@ int main(int argc, char** argv) {
       }
       PointSearch search;
       for (const std::string& g : guesses) search.guesses.push_back(parse_guess(g));
-      report = {"point", point.model, point.rules, "rk4", map_dt, newton, "", {}, {}, 0.0};
-      report.gaits = fixed_points_at(point, energy, search, newton);
+      report = {"point", point.model, point.rules, integrator, map_dt, newton, "", {}, {}, 0.0};
+      report.gaits = fixed_points_at(integrator, point, energy, search, newton);
     } else {
       if (!(map_dt > 0.0 && std::isfinite(map_dt))) throw Error("map dt must be positive and finite");
-      report = from_scan(scan_path, map_dt, newton);
+      report = from_scan(scan_path, integrator, map_dt, newton);
       const ScanFile scan = read_scan_file(scan_path);
       completed = std::count(scan.results.status.begin(), scan.results.status.end(), Status::ok);
     }

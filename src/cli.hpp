@@ -5,6 +5,7 @@
 /// and the one-line error convention.
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <cstdio>
 #include <functional>
 #include <memory>
@@ -13,6 +14,9 @@
 #include <vector>
 
 #include <slipwalk/model.hpp>
+
+#include "error.hpp"
+#include "integrators.hpp"
 
 namespace slipwalk {
 
@@ -57,6 +61,39 @@ void add_model_options(CLI::App& app, Overrides<Target>& o, Model model) {
   o.template add<double>(app, "--gravity", "gravity g [m/s^2]",
                          [model](Target& t) -> double& { return model(t).gravity; });
 }
+
+/// --integrator, --rtol, --atol and --max-step, setting `integrator` (whose values are the
+/// defaults shown); check() after parsing.
+class IntegratorOptions {
+ public:
+  IntegratorOptions(CLI::App& app, Integrator& integrator) : integrator_(integrator) {
+    app.add_option("--integrator", integrator.name, "rk4, or cvode for the cross-check (where built)")
+        ->capture_default_str();
+    cvode_ = {
+        app.add_option("--rtol", integrator.cvode.relative_tolerance, "CVODE's relative tolerance")
+            ->capture_default_str(),
+        app.add_option("--atol", integrator.cvode.absolute_tolerance, "CVODE's absolute tolerance [m, m/s]")
+            ->capture_default_str(),
+        app.add_option("--max-step", integrator.cvode.max_step,
+                       "CVODE's largest step [s], 0 for none (a grazing event shorter than a step goes "
+                       "unseen)")
+            ->capture_default_str()};
+  }
+
+  /// Throws Error if the integrator is not valid here, or a CVODE option comes without it.
+  void check() const {
+    if (const std::string problem = validate(integrator_); !problem.empty()) throw Error(problem);
+    for (const CLI::Option* option : cvode_) {
+      if (integrator_.name != "cvode" && option->count() > 0) {
+        throw Error(option->get_name() + " applies to --integrator cvode only");
+      }
+    }
+  }
+
+ private:
+  Integrator& integrator_;
+  std::array<CLI::Option*, 3> cvode_{};
+};
 
 /// Conventions every app shares; call before adding options. An option given twice takes its
 /// last value, so a script can append an override to a command line.

@@ -38,7 +38,7 @@ void write_fixed_points_file(const std::string& path, const FixedPointsReport& r
   h5::write_attribute(root, "mode", r.mode);
   h5::write_attribute(root, "source", r.source);
   h5::write_attribute(root, "rules", std::string(rules_name(r.rules)));
-  h5::write_attribute(root, "integrator", r.integrator);
+  write_integrator(root, r.integrator);
   h5::write_attribute(root, "mass", r.model.mass);
   h5::write_attribute(root, "leg_length", r.model.leg_length);
   h5::write_attribute(root, "stiffness", r.model.stiffness);

@@ -7,6 +7,7 @@
 
 #include <slipwalk/fixed_points.hpp>
 
+#include "integrators.hpp"
 #include "provenance.hpp"
 
 namespace slipwalk {
@@ -27,7 +28,7 @@ struct FixedPointsReport {
   std::string mode; ///< "scan" or "point"
   ModelParameters model;
   Rules rules = Rules::physical;
-  std::string integrator = "rk4";
+  Integrator integrator;
   double map_dt = 0.0; ///< [s]
   NewtonOptions newton;
   std::string source; ///< scan mode: the scan file and its git revision

@@ -14,7 +14,7 @@ function(slipwalk_test name)
 endfunction()
 
 slipwalk_test(unit_tests SOURCES unit/grid.cpp unit/walker.cpp unit/config.cpp unit/trajectory.cpp
-              LIBRARIES slipwalk_io)
+                           unit/scan_compare.cpp LIBRARIES slipwalk_io)
 slipwalk_test(numeric_tests SOURCES numeric/rk4_order.cpp numeric/event_location.cpp numeric/energy.cpp
                              numeric/stride_map.cpp)
 
@@ -27,11 +27,22 @@ target_link_libraries(make_regression_reference PRIVATE slipwalk::core)
 slipwalk_target_flags(make_regression_reference)
 
 slipwalk_test(app_tests SOURCES apps/scan_grid_app.cpp apps/find_fixed_points_app.cpp apps/walk_app.cpp
-              LIBRARIES slipwalk_io)
+                          apps/compare_scans_app.cpp LIBRARIES slipwalk_io)
 target_compile_definitions(app_tests PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE:scan_grid>"
                                              SLIPWALK_FIND_FIXED_POINTS="$<TARGET_FILE:find_fixed_points>"
-                                             SLIPWALK_WALK="$<TARGET_FILE:walk>")
-add_dependencies(app_tests scan_grid find_fixed_points walk)
+                                             SLIPWALK_WALK="$<TARGET_FILE:walk>"
+                                             SLIPWALK_COMPARE_SCANS="$<TARGET_FILE:compare_scans>"
+                                             SLIPWALK_WITH_CVODE=$<BOOL:${SLIPWALK_WITH_CVODE}>)
+add_dependencies(app_tests scan_grid find_fixed_points walk compare_scans)
+
+# The CVODE cross-check, where built.
+if(SLIPWALK_WITH_CVODE)
+  slipwalk_test(cvode_tests SOURCES cross/cvode_walker.cpp cross/step_size_study.cpp cross/fixed_points.cpp
+                LIBRARIES slipwalk_cvode)
+  target_sources(app_tests PRIVATE apps/step_size_study_app.cpp)
+  target_compile_definitions(app_tests PRIVATE SLIPWALK_STEP_SIZE_STUDY="$<TARGET_FILE:step_size_study>")
+  add_dependencies(app_tests step_size_study)
+endif()
 
 # The plotting script, run headless by Python's unittest on files the apps make; a ctest test
 # per test class of tests/plots/test_plots.py.

@@ -133,13 +133,15 @@ class Lockstep {
 
   SLIPWALK_INLINE Evaluation evaluate(const State<Pack>& s) const {
     const LegConstants legs(settings_.model);
-    const LegPull<Pack> lead = leg_pull(s, lead_, legs, settings_.rules == Rules::seed);
+    // The clipping of Walker::evaluate: legs whose unloading is a located event go unclipped.
+    const bool unlocated = !settings_.locate_events;
+    const LegPull<Pack> lead = leg_pull(s, lead_, legs, settings_.rules == Rules::seed || unlocated);
     // Most steps find every lane in single support: the trailing leg's sqrt and division, half
     // the step's cost, are then skipped (adding the zero the lanes in single support add).
     if (std::experimental::none_of(double_)) {
       return {{s.vx, s.vy, lead.ax + Pack(0.0), lead.ay + Pack(0.0) - legs.gravity}, lead.length, Pack(0.0)};
     }
-    const LegPull<Pack> trail = leg_pull(s, trail_, legs, false);
+    const LegPull<Pack> trail = leg_pull(s, trail_, legs, unlocated);
     return {{s.vx, s.vy, lead.ax + select(double_, trail.ax, Pack(0.0)),
              lead.ay + select(double_, trail.ay, Pack(0.0)) - legs.gravity},
             lead.length,

@@ -60,7 +60,7 @@ std::string number(double v) {
 
 } // namespace
 
-TEST_CASE("walk smoke test: the VLO table, and a file that holds the library's trajectory", "[app][walk]") {
+TEST_CASE("walk smoke test: the VLO table and a file that holds the trajectory of the library", "[app][walk]") {
   const ScratchDir dir;
   const std::string out = (dir / "walk.h5").string();
   const Run r = run(kWalk + kStable + " --steps 4 -o " + out);
@@ -127,7 +127,7 @@ TEST_CASE("walk smoke test: the VLO table, and a file that holds the library's t
   }
 }
 
-TEST_CASE("walk's VLO table is the scan's for the same configurations", "[app][walk]") {
+TEST_CASE("The VLO table of walk is that of the scan for the same configurations", "[app][walk]") {
   const ScratchDir dir;
   const std::string scan_path = (dir / "scan.h5").string();
   const Run made = run(kScanGrid +

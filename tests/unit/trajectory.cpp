@@ -34,7 +34,7 @@ std::vector<const TrajectoryEvent*> of_kind(const WalkResult& r, EventKind kind)
 
 } // namespace
 
-TEST_CASE("A walk's VLOs and failures are the scan's for the same configuration, to the bit",
+TEST_CASE("The VLOs and failures of a walk are those of the scan for the same configuration to the bit",
           "[trajectory]") {
   ScanSpec scan;
   scan.grid.energy = {805.0, 841.0, 4};
@@ -115,7 +115,7 @@ TEST_CASE("validate(WalkSpec) names each bad field", "[trajectory][validate]") {
   CHECK_THAT(validate(s), Contains("m vy^2 / 2"));
 }
 
-TEST_CASE("Events alternate the legs, and each touchdown places the new toe ahead", "[trajectory]") {
+TEST_CASE("Events alternate the legs and each touchdown places the new toe ahead", "[trajectory]") {
   const WalkSpec spec = stable_example(6);
   const WalkResult r = run_walk(spec, false);
   REQUIRE(r.status == Status::ok);

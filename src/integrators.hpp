@@ -1,0 +1,52 @@
+#pragma once
+/// \file
+/// The apps' choice of integrator for the walkers: the core's RK4 (at the spec's dt, events
+/// located), or CVODE where this build has it (SLIPWALK_WITH_CVODE). Only integrators.cpp
+/// knows whether it has; the apps ask it.
+#include <hdf5.h>
+
+#include <cstdint>
+#include <string>
+
+#include <slipwalk/fixed_points.hpp>
+#include <slipwalk/scan.hpp>
+
+#include "cvode_walker.hpp"
+
+namespace slipwalk {
+
+/// An integrator by name, with CVODE's options (unused by RK4).
+struct Integrator {
+  std::string name = "rk4"; ///< "rk4" or "cvode"
+  CvodeOptions cvode;
+};
+
+/// Whether this build has the CVODE walker.
+bool cvode_built();
+
+/// A problem with `integrator` in one line, or an empty string when it is valid: "rk4", or
+/// "cvode" in a build with CVODE, with positive, finite tolerances and a finite max_step >= 0.
+std::string validate(const Integrator& integrator);
+
+/// "rk4 dt <dt> s" or "cvode rtol <rtol> atol <atol>[ max step <h> s]", for reports; `dt` [s]
+/// is RK4's step.
+std::string describe(const Integrator& integrator, double dt);
+
+/// Writes `integrator` as attributes of `object` (a file's root): `integrator`, and for CVODE
+/// `rtol`, `atol` and `max_step`.
+void write_integrator(hid_t object, const Integrator& integrator);
+
+/// run_scan (scan.hpp) with the walkers of `integrator`; throws Error if it is not valid.
+bool run_scan(const Integrator& integrator, const ScanSpec& spec, std::int64_t begin, std::int64_t end,
+              ScanResults& results, const ScanOptions& options);
+
+/// fixed_points_from_scan (fixed_points.hpp) with the walkers of `integrator`; RK4 at `map_dt`.
+ScanFixedPoints fixed_points_from_scan(const Integrator& integrator, const ScanSpec& spec,
+                                       const ScanResults& results, double map_dt,
+                                       const NewtonOptions& newton);
+
+/// fixed_points_at (fixed_points.hpp) with the walkers of `integrator`; RK4 at `map.dt`.
+std::vector<FixedPoint> fixed_points_at(const Integrator& integrator, const WalkSettings& map, double energy,
+                                        const PointSearch& search, const NewtonOptions& newton);
+
+} // namespace slipwalk
