@@ -60,7 +60,8 @@ std::string number(double v) {
 
 } // namespace
 
-TEST_CASE("walk smoke test: the VLO table and a file that holds the trajectory of the library", "[app][walk]") {
+TEST_CASE("walk smoke test: the VLO table and a file that holds the trajectory of the library",
+          "[app][walk]") {
   const ScratchDir dir;
   const std::string out = (dir / "walk.h5").string();
   const Run r = run(kWalk + kStable + " --steps 4 -o " + out);

@@ -97,7 +97,8 @@ TEST_CASE("Near a stable gait a walk approaches it at the rate of the largest ei
   CHECK(distance(vlos.z.back(), fp.z) < 0.05 * 1e-3);
 }
 
-TEST_CASE("Point mode finds symmetric and asymmetric gaits and each is a fixed point", "[numeric][fixed_points]") {
+TEST_CASE("Point mode finds symmetric and asymmetric gaits and each is a fixed point",
+          "[numeric][fixed_points]") {
   const WalkSettings settings = map_at(14);
   const std::vector<FixedPoint> gaits = fixed_points_at(settings, 812.0);
   REQUIRE(gaits.size() >= 2);
