@@ -37,6 +37,8 @@ void print_summary(const ScanRun& run, const ScanSummary& s, const std::string& 
       "threads\n",
       static_cast<long long>(s.configurations), std::string(rules_name(spec.rules)).c_str(),
       describe(run.integrator, spec.dt).c_str(), spec.strides, survival_dt, spec.survival_steps, run.threads);
+  if (!spec.locate_events)
+    std::printf("  events taken at the end of the first step past each guard (unlocated)\n");
   std::printf("  completed %d strides: %lld of %lld\n", spec.strides, static_cast<long long>(s.completed),
               static_cast<long long>(s.configurations));
   std::printf("  status:\n");
@@ -100,14 +102,21 @@ int main(int argc, char** argv) {
                 [](ScanSpec& s) -> double& { return s.survival_dt; });
   o.add<double>(app, "--max-stride-time", "a run with no VLO for this long ends in timeout [s]",
                 [](ScanSpec& s) -> double& { return s.max_stride_time; });
+  bool unlocated = false;
+  app.add_flag("--unlocated-events", unlocated,
+               "take events at the end of the first step past their guard, as the seed did (RK4 only)");
 
   if (const int code = parse_command_line(app, argc, argv); code >= 0) return code;
   try {
     ScanSpec spec = config_path.empty() ? ScanSpec{} : read_scan_config(config_path);
     o.apply(spec);
     if (rules_option->count() > 0) spec.rules = parse_rules(rules);
+    if (unlocated) spec.locate_events = false;
     if (const std::string problem = validate(spec); !problem.empty()) throw Error(problem);
     integrator_options.check();
+    if (integrator.name == "cvode" && !spec.locate_events) {
+      throw Error("unlocated events are for RK4 only; CVODE always locates its roots");
+    }
     if (threads_option->count() > 0 && threads < 1) {
       throw Error("--threads must be at least 1, got " + std::to_string(threads));
     }

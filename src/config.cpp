@@ -109,6 +109,12 @@ ScanSpec parse_scan_config(std::string_view text, const std::string& source, Sca
       {"survival_steps", count(spec.survival_steps, source)},
       {"survival_dt", number(spec.survival_dt, source)},
       {"max_stride_time", number(spec.max_stride_time, source)},
+      {"locate_events",
+       [&](const toml::node& n, const std::string& key) {
+         const auto v = n.as_boolean();
+         if (!v) throw Error(where(source, n.source()) + ": " + key + " must be true or false");
+         spec.locate_events = v->get();
+       }},
       {"model", table({{"mass", number(spec.model.mass, source)},
                        {"leg_length", number(spec.model.leg_length, source)},
                        {"stiffness", number(spec.model.stiffness, source)},
@@ -143,6 +149,7 @@ std::string to_toml(const ScanSpec& s) {
       << "survival_steps = " << s.survival_steps << "\n"
       << "survival_dt = " << number_text(s.survival_dt) << " # [s]\n"
       << "max_stride_time = " << number_text(s.max_stride_time) << " # [s]\n"
+      << "locate_events = " << (s.locate_events ? "true" : "false") << "\n"
       << "\n[model]\n"
       << "mass = " << number_text(s.model.mass) << " # [kg]\n"
       << "leg_length = " << number_text(s.model.leg_length) << " # [m]\n"

@@ -58,6 +58,7 @@ void write_scan_file(const std::string& path, const ScanRun& run, const ScanResu
   h5::write_attribute(root, "survival_dt", spec.survival_dt);
   h5::write_attribute(root, "survival_steps", std::int64_t{spec.survival_steps});
   h5::write_attribute(root, "max_stride_time", spec.max_stride_time);
+  h5::write_attribute(root, "locate_events", std::int64_t{spec.locate_events});
   h5::write_attribute(root, "index_begin", run.begin);
   h5::write_attribute(root, "index_end", run.end);
   h5::write_attribute(root, "threads", std::int64_t{run.threads});

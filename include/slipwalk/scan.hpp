@@ -36,6 +36,9 @@ struct ScanSpec {
   int survival_steps = 10;      ///< touchdowns the survival test counts up to; 0 skips it
   double survival_dt = 7.5e-4;  ///< RK4 step of the survival test [s]
   double max_stride_time = 5.0; ///< [s], see WalkSettings
+  /// RK4 locates events inside their steps; false takes them at the end of the first step past
+  /// their guard, as the seed did (see WalkSettings::locate_events), to compare with its counts.
+  bool locate_events = true;
 };
 
 /// A problem with the spec in one line, or an empty string when it is valid.
@@ -136,7 +139,7 @@ inline int omp_thread() { return 0; }
 #endif
 
 inline WalkSettings walk_settings(const ScanSpec& spec, double alpha, double dt, Goal goal) {
-  return {spec.model, alpha, spec.rules, dt, spec.max_stride_time, goal};
+  return {spec.model, alpha, spec.rules, dt, spec.max_stride_time, goal, spec.locate_events};
 }
 
 } // namespace detail

@@ -121,7 +121,8 @@ struct WalkSettings {
   double max_stride_time = 5.0; ///< a run with no VLO for this long ends in `timeout` [s]
   Goal goal;
   /// RK4 only: locate each event inside its step (true), or take it at the end of the first step
-  /// past its guard (false: the seed's way, kept for the step-size study). Unlocated, a step's
+  /// past its guard (false: the seed's way, for the step-size study and scans that compare with
+  /// the seed's counts). Unlocated, a step's
   /// overshoot past an event is kept, so every leg is clipped at zero force (seed Eq. 5).
   bool locate_events = true;
 };

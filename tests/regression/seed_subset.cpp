@@ -119,3 +119,29 @@ TEST_CASE("The lockstep batch of run_scan reproduces single runs bit for bit", "
     CHECK(s.survival.back() > 100);
   }
 }
+
+TEST_CASE("A scan with unlocated events gains energy at touchdowns where a located one does not",
+          "[regression][unlocated]") {
+  ScanSpec located;
+  located.grid.energy = {820.0, 840.0, 4};
+  located.grid.alpha = {1.1, 1.3, 6};
+  located.grid.y0_fraction = {0.1, 1.0, 5};
+  located.survival_steps = 0;
+  ScanSpec unlocated = located;
+  unlocated.locate_events = false;
+  ScanResults a(located);
+  ScanResults b(unlocated);
+  REQUIRE(run_scan(located, 0, located.grid.size(), a));
+  REQUIRE(run_scan(unlocated, 0, unlocated.grid.size(), b));
+  const ScanSummary sa = summarize(located, a);
+  const ScanSummary sb = summarize(unlocated, b);
+  INFO("largest energy error over completed runs: located " << sa.max_energy_error_completed << ", unlocated "
+                                                            << sb.max_energy_error_completed);
+  REQUIRE(sa.completed > 10);
+  CHECK(sa.max_energy_error_completed < 1e-9);
+  CHECK(sb.max_energy_error_completed > 1e-7);
+  // The same gaits on the whole: most configurations end alike.
+  int same = 0;
+  for (std::int64_t n = 0; n < a.size; ++n) same += a.status[n] == b.status[n];
+  CHECK(same > 0.9 * a.size);
+}

@@ -37,11 +37,13 @@ TEST_CASE("to_toml reads back to the same spec bit for bit", "[config]") {
   s.grid.alpha.min = 1.0 / 3.0;
   s.model.gravity = 9.80665;
   s.survival_steps = 7;
+  s.locate_events = false;
   const ScanSpec back = parse_scan_config(to_toml(s), "t");
   CHECK(back.grid.alpha.min == s.grid.alpha.min);
   CHECK(back.grid.alpha.max == s.grid.alpha.max);
   CHECK(back.model.gravity == s.model.gravity);
   CHECK(back.survival_steps == 7);
+  CHECK(!back.locate_events);
   CHECK(to_toml(back) == to_toml(s));
 }
 
@@ -50,6 +52,7 @@ TEST_CASE("Configuration errors name the problem and its line", "[config]") {
   CHECK(error_of("[model]\nmas = 80\n") == "test.toml:2: unknown key model.mas");
   CHECK(error_of("dt = \"fast\"\n") == "test.toml:1: dt must be a number");
   CHECK(error_of("[energy]\ncount = 2.5\n") == "test.toml:2: energy.count must be an integer");
+  CHECK(error_of("locate_events = 1\n") == "test.toml:1: locate_events must be true or false");
   CHECK(error_of("rules = \"fancy\"\n") == "test.toml:1: unknown rule set 'fancy' (choose physical or seed)");
   const std::string malformed = error_of("dt = 1e-3\n[model\nmass = 80\n");
   CHECK(malformed.rfind("test.toml:2: malformed TOML", 0) == 0);
