@@ -30,19 +30,13 @@ void write_fixed_points_file(const std::string& path, const FixedPointsReport& r
                              const Provenance& provenance) {
   h5::Writer file(path);
   const hid_t root = file.root();
-  h5::write_attribute(root, "slipwalk_file", std::string("fixed_points"));
-  h5::write_attribute(root, "slipwalk_schema", kFixedPointsSchemaVersion);
-  h5::write_attribute(root, "Conventions", std::string("CF-1.8"));
-  h5::write_attribute(root, "title", std::string("fixed points of the stride map of the spring-mass walker"));
-  write_provenance(root, provenance);
+  write_header(root, "fixed_points", kFixedPointsSchemaVersion,
+               "fixed points of the stride map of the spring-mass walker", provenance);
   h5::write_attribute(root, "mode", r.mode);
   h5::write_attribute(root, "source", r.source);
   h5::write_attribute(root, "rules", std::string(rules_name(r.rules)));
   write_integrator(root, r.integrator);
-  h5::write_attribute(root, "mass", r.model.mass);
-  h5::write_attribute(root, "leg_length", r.model.leg_length);
-  h5::write_attribute(root, "stiffness", r.model.stiffness);
-  h5::write_attribute(root, "gravity", r.model.gravity);
+  write_model(root, r.model);
   h5::write_attribute(root, "map_dt", r.map_dt);
   h5::write_attribute(root, "difference_step", r.newton.difference_step);
   h5::write_attribute(root, "newton_tolerance", r.newton.tolerance);

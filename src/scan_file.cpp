@@ -42,17 +42,11 @@ void write_scan_file(const std::string& path, const ScanRun& run, const ScanResu
   const ScanSpec& spec = run.spec;
   h5::Writer file(path);
   const hid_t root = file.root();
-  h5::write_attribute(root, "slipwalk_file", std::string("scan"));
-  h5::write_attribute(root, "slipwalk_schema", kScanSchemaVersion);
-  h5::write_attribute(root, "Conventions", std::string("CF-1.8"));
-  h5::write_attribute(root, "title", std::string("slipwalk scan of the bipedal spring-mass walker"));
-  write_provenance(root, provenance);
+  write_header(root, "scan", kScanSchemaVersion, "slipwalk scan of the bipedal spring-mass walker",
+               provenance);
   h5::write_attribute(root, "rules", std::string(rules_name(spec.rules)));
   write_integrator(root, run.integrator);
-  h5::write_attribute(root, "mass", spec.model.mass);
-  h5::write_attribute(root, "leg_length", spec.model.leg_length);
-  h5::write_attribute(root, "stiffness", spec.model.stiffness);
-  h5::write_attribute(root, "gravity", spec.model.gravity);
+  write_model(root, spec.model);
   h5::write_attribute(root, "dt", spec.dt);
   h5::write_attribute(root, "strides", std::int64_t{spec.strides});
   h5::write_attribute(root, "survival_dt", spec.survival_dt);

@@ -38,10 +38,7 @@ std::vector<double> per_leg(const std::vector<TrajectorySample>& samples, Field 
 void write_settings(hid_t root, const WalkSpec& spec, const WalkResult& r) {
   h5::write_attribute(root, "rules", std::string(rules_name(spec.rules)));
   h5::write_attribute(root, "integrator", std::string("rk4"));
-  h5::write_attribute(root, "mass", spec.model.mass);
-  h5::write_attribute(root, "leg_length", spec.model.leg_length);
-  h5::write_attribute(root, "stiffness", spec.model.stiffness);
-  h5::write_attribute(root, "gravity", spec.model.gravity);
+  write_model(root, spec.model);
   h5::write_attribute(root, "energy", spec.energy);
   h5::write_attribute(root, "alpha", spec.touchdown_angle);
   h5::write_attribute(root, "start_y", spec.start.y);
@@ -146,11 +143,8 @@ void write_walk_file(const std::string& path, const WalkSpec& spec, const WalkRe
                      const Provenance& provenance) {
   h5::Writer file(path);
   const hid_t root = file.root();
-  h5::write_attribute(root, "slipwalk_file", std::string("walk"));
-  h5::write_attribute(root, "slipwalk_schema", kWalkSchemaVersion);
-  h5::write_attribute(root, "Conventions", std::string("CF-1.8"));
-  h5::write_attribute(root, "title", std::string("slipwalk: one walk of the bipedal spring-mass walker"));
-  write_provenance(root, provenance);
+  write_header(root, "walk", kWalkSchemaVersion, "slipwalk: one walk of the bipedal spring-mass walker",
+               provenance);
   write_settings(root, spec, result);
 
   const std::vector<std::int32_t> sample = iota(result.samples.size(), 0);

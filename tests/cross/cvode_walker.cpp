@@ -2,7 +2,6 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <cstring>
 #include <vector>
 
 #include <slipwalk/grid.hpp>
@@ -10,6 +9,7 @@
 
 #include "../numeric/vertical_bounce.hpp"
 #include "../regression/reference.hpp"
+#include "../regression/same_results.hpp"
 #include "cvode_walker.hpp"
 
 using namespace slipwalk;
@@ -134,13 +134,6 @@ TEST_CASE("CVODE scan results are bitwise equal for 1 and 2 threads", "[cross][c
   ScanResults two(spec);
   REQUIRE(run_scan(spec, 0, spec.grid.size(), one, {1, {}}, CvodeWalkers{}));
   REQUIRE(run_scan(spec, 0, spec.grid.size(), two, {2, {}}, CvodeWalkers{}));
-  const auto same = [](const auto& a, const auto& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
-  };
-  CHECK(same(one.status, two.status));
-  CHECK(same(one.y_vlo, two.y_vlo));
-  CHECK(same(one.step_length, two.step_length));
-  CHECK(same(one.integration_steps, two.integration_steps));
-  CHECK(same(one.steps_survived, two.steps_survived));
+  testing::check_same_results(one, two);
   CHECK(summarize(spec, one).completed > 0);
 }

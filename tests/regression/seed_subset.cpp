@@ -2,13 +2,13 @@
 // independence of the thread count.
 #include <catch2/catch.hpp>
 
-#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "reference.hpp"
+#include "same_results.hpp"
 
 using namespace slipwalk;
 
@@ -71,20 +71,7 @@ TEST_CASE("Scan results are bitwise equal for 1 and 2 threads", "[regression][th
   ScanResults two(spec);
   REQUIRE(run_scan(spec, 0, spec.grid.size(), one, {1, {}}));
   REQUIRE(run_scan(spec, 0, spec.grid.size(), two, {2, {}}));
-  const auto same = [](const auto& a, const auto& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
-  };
-  CHECK(same(one.status, two.status));
-  CHECK(same(one.strides_completed, two.strides_completed));
-  CHECK(same(one.y_vlo, two.y_vlo));
-  CHECK(same(one.vy_vlo, two.vy_vlo));
-  CHECK(same(one.t_vlo, two.t_vlo));
-  CHECK(same(one.step_length, two.step_length));
-  CHECK(same(one.energy_error, two.energy_error));
-  CHECK(same(one.t_end, two.t_end));
-  CHECK(same(one.integration_steps, two.integration_steps));
-  CHECK(same(one.steps_survived, two.steps_survived));
-  CHECK(same(one.survival_status, two.survival_status));
+  testing::check_same_results(one, two);
   const ScanSummary s = summarize(spec, one);
   CHECK(s.completed > 0);
   CHECK(s.completed < s.configurations);
@@ -100,20 +87,7 @@ TEST_CASE("The lockstep batch of run_scan reproduces single runs bit for bit", "
     REQUIRE(run_scan(spec, 0, spec.grid.size(), batch));
     for (std::int64_t n = 0; n < spec.grid.size(); ++n) run_configuration(spec, n, single);
     INFO("rules " << rules_name(rules));
-    const auto same = [](const auto& a, const auto& b) {
-      return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
-    };
-    CHECK(same(batch.status, single.status));
-    CHECK(same(batch.strides_completed, single.strides_completed));
-    CHECK(same(batch.y_vlo, single.y_vlo));
-    CHECK(same(batch.vy_vlo, single.vy_vlo));
-    CHECK(same(batch.t_vlo, single.t_vlo));
-    CHECK(same(batch.step_length, single.step_length));
-    CHECK(same(batch.energy_error, single.energy_error));
-    CHECK(same(batch.t_end, single.t_end));
-    CHECK(same(batch.integration_steps, single.integration_steps));
-    CHECK(same(batch.steps_survived, single.steps_survived));
-    CHECK(same(batch.survival_status, single.survival_status));
+    testing::check_same_results(batch, single);
     const ScanSummary s = summarize(spec, batch);
     CHECK(s.completed > 1000); // walking gaits, failures of every kind, events in every phase
     CHECK(s.survival.back() > 100);
