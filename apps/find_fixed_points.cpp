@@ -95,8 +95,8 @@ int main(int argc, char** argv) {
   // Finite differences of a CVODE map amplify its tolerance-level noise by 1/h: tighter
   // tolerances than a scan's keep the eigenvalues to 1e-5.
   Integrator integrator;
-  integrator.cvode.relative_tolerance = 1e-12;
-  integrator.cvode.absolute_tolerance = 1e-14;
+  integrator.cvode.relative_tolerance = 1e-13;
+  integrator.cvode.absolute_tolerance = 1e-15;
   const IntegratorOptions integrator_options(app, integrator);
   app.add_option("scan", scan_path, "scan file written by scan_grid (scan mode)");
   CLI::Option* energy_option = app.add_option("--energy", energy, "energy [J] (point mode)");

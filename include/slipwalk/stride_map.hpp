@@ -9,7 +9,8 @@
 /// covers two strides: its eigenvalues are the squares of these.
 ///
 /// The Jacobian is the real derivative of the map (the seed's Eq. 10 is not): central
-/// differences of P with a step `h` chosen for the integrator's accuracy. With events located,
+/// differences of P with a step `h` chosen for the integrator's accuracy (Newton's), and at the
+/// fixed point Richardson-extrapolated from h and h/2 (the eigenvalues'). With events located,
 /// P computed by RK4 is smooth in z up to jumps of the size of RK4's local error (where the
 /// number of steps between two events changes), so for dt = 1e-4 s differences with h in
 /// [1e-7, 1e-5] agree to about 1e-6; for the scan's dt = 1e-3 s the map is noisier by about
@@ -224,10 +225,16 @@ FixedPoint refine_fixed_point(const WalkSettings& settings, double energy, VloSt
   fp.z = z;
   if (residual >= options.tolerance) return fp;
 
-  const StrideJacobian j = stride_jacobian(settings, energy, z, options.difference_step, walkers);
-  if (!j.ok) return fp;
-  fp.jacobian = j.matrix;
-  fp.eig = eigenpairs(j.matrix);
+  // The Jacobian the eigenvalues come from is Richardson-extrapolated from steps h and h/2,
+  // which cancels the central differences' h^2 error. It matters where the map curves sharply:
+  // at a gait whose VLO lies a fraction of a millimetre above the touchdown height, h = 1e-5
+  // and 1e-6 alone give eigenvalues 8e-4 apart, extrapolated 4e-7.
+  const double h = options.difference_step;
+  const StrideJacobian coarse = stride_jacobian(settings, energy, z, h, walkers);
+  const StrideJacobian fine = stride_jacobian(settings, energy, z, 0.5 * h, walkers);
+  if (!coarse.ok || !fine.ok) return fp;
+  fp.jacobian = (4.0 * fine.matrix - coarse.matrix) / 3.0;
+  fp.eig = eigenpairs(fp.jacobian);
   if (!fp.eig.ok) return fp;
   fp.converged = true;
   fp.status = Status::ok;

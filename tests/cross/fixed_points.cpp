@@ -13,22 +13,26 @@ using namespace slipwalk;
 TEST_CASE("RK4 and CVODE find the same fixed points with eigenvalues equal to 1e-5",
           "[cross][cvode][fixed_points]") {
   const Grid grid;
-  const CvodeWalkers cvode{{1e-12, 1e-14, 0.01}};
+  const CvodeWalkers cvode{{1e-13, 1e-15, 0.01}}; // find_fixed_points' CVODE defaults
   // A stable focus (807 J, alpha_17), an unstable focus (839 J, alpha_6, the seed's "stable"
-  // example) and an unstable node (812 J, alpha_14, the seed's unstable example).
+  // example), an unstable node (812 J, alpha_14, the seed's unstable example), and a node whose
+  // VLO lies 0.18 mm above the touchdown height, where the map curves sharply (800 J, alpha_18).
   const struct {
     double energy;
     int alpha;
     double y;
     bool stable;
-  } gaits[] = {{807.0, 17, 0.968, true}, {839.0, 6, 0.994, false}, {812.0, 14, 0.9557, false}};
+  } gaits[] = {{807.0, 17, 0.968, true},
+               {839.0, 6, 0.994, false},
+               {812.0, 14, 0.9557, false},
+               {800.0, 18, 0.96876, false}};
   for (const auto& g : gaits) {
     WalkSettings map;
     map.touchdown_angle = grid.alpha.value(g.alpha);
     map.dt = 1e-4;
     const FixedPoint rk4 = refine_fixed_point(map, g.energy, {g.y, 0.0});
     // CVODE's map is smooth only to its tolerance: a larger difference step keeps that noise
-    // (about 1e-12 / h) below the eigenvalues' 1e-5.
+    // below the eigenvalues' 1e-5.
     NewtonOptions wide;
     wide.difference_step = 1e-5;
     const FixedPoint cv = refine_fixed_point(map, g.energy, {g.y, 0.0}, wide, cvode);

@@ -56,12 +56,27 @@ TEST_CASE("The eigenpairs satisfy J v = lambda v", "[numeric][fixed_points]") {
 }
 
 TEST_CASE("The eigenvalues do not move when the difference step changes tenfold", "[numeric][fixed_points]") {
-  const FixedPoint& fp = stable_gait();
-  const Eigenpairs coarse = eigenpairs(stride_jacobian(map_at(17), 807.0, fp.z, 1e-5).matrix);
-  const Eigenpairs fine = eigenpairs(stride_jacobian(map_at(17), 807.0, fp.z, 1e-6).matrix);
-  for (int i = 0; i < 2; ++i) {
-    INFO("h = 1e-5: " << coarse.values[i] << ", h = 1e-6: " << fine.values[i]);
-    CHECK(std::abs(coarse.values[i] - fine.values[i]) < 1e-5);
+  // The stable gait, and one whose VLO lies 0.18 mm above the touchdown height (800 J,
+  // alpha_18), where the map curves so sharply that plain central differences at h = 1e-5 and
+  // 1e-6 differ by 8e-4: the eigenvalues come from their Richardson extrapolation.
+  const struct {
+    double energy;
+    int alpha;
+    double y;
+  } gaits[] = {{807.0, 17, 0.968}, {800.0, 18, 0.96876}};
+  for (const auto& g : gaits) {
+    NewtonOptions coarse;
+    coarse.difference_step = 1e-5;
+    NewtonOptions fine;
+    fine.difference_step = 1e-6;
+    const FixedPoint a = refine_fixed_point(map_at(g.alpha), g.energy, {g.y, 0.0}, coarse);
+    const FixedPoint b = refine_fixed_point(map_at(g.alpha), g.energy, {g.y, 0.0}, fine);
+    REQUIRE(a.converged);
+    REQUIRE(b.converged);
+    for (int i = 0; i < 2; ++i) {
+      INFO("E = " << g.energy << ": h = 1e-5: " << a.eig.values[i] << ", h = 1e-6: " << b.eig.values[i]);
+      CHECK(std::abs(a.eig.values[i] - b.eig.values[i]) < 1e-5);
+    }
   }
 }
 
