@@ -12,10 +12,10 @@
 /// differences of P with a step `h` chosen for the integrator's accuracy (Newton's), and at the
 /// fixed point Richardson-extrapolated from h and h/2 (the eigenvalues'). With events located,
 /// P computed by RK4 is smooth in z up to jumps of the size of RK4's local error (where the
-/// number of steps between two events changes), small enough that h from 1e-7 to 1e-5 gives
-/// the same eigenvalues to 1e-7 at map dt = 1e-4 s; the eigenvalues of the seed's example gaits
-/// agree to 1e-8 for map dt from 1e-3 to 5e-5 s. A CVODE map is smooth only to its tolerance,
-/// which h = 1e-5 divides: it wants rtol 1e-13 (find_fixed_points' defaults).
+/// number of steps between two events changes), small enough that h = 1e-5 and 1e-6 give the
+/// same eigenvalues to 3e-7 at every fixed point of the seed scan (map dt = 1e-4 s); the eigenvalues of the
+/// seed's example gaits agree to 1e-8 for map dt from 1e-3 to 5e-5 s. A CVODE map is smooth only to its
+/// tolerance, which h = 1e-5 divides: it wants rtol 1e-13 (find_fixed_points' defaults).
 #include <Eigen/Dense>
 #include <array>
 #include <cmath>
