@@ -33,10 +33,12 @@ VloState parse_guess(const std::string& text) {
   }
 }
 
-/// Scan mode: the seed's criterion on the scan's grid, then Newton from each candidate.
+/// Scan mode: the seed's criterion on the scan's grid, then Newton from each candidate;
+/// `completed` is set to the number of configurations that completed their strides.
 FixedPointsReport from_scan(const std::string& path, const Integrator& integrator, double map_dt,
-                            const NewtonOptions& newton) {
+                            const NewtonOptions& newton, std::int64_t& completed) {
   const ScanFile scan = read_scan_file(path);
+  completed = std::count(scan.results.status.begin(), scan.results.status.end(), Status::ok);
   const ScanSpec& spec = scan.run.spec;
   if (spec.strides < 2) throw Error(path + ": the seed's criterion needs a scan of at least 2 strides");
   FixedPointsReport report{"scan", spec.model, spec.rules, integrator, map_dt, newton, path, {}, {}, 0.0};
@@ -160,9 +162,7 @@ int main(int argc, char** argv) {
       report.gaits = fixed_points_at(integrator, point, energy, search, newton);
     } else {
       if (!(map_dt > 0.0 && std::isfinite(map_dt))) throw Error("map dt must be positive and finite");
-      report = from_scan(scan_path, integrator, map_dt, newton);
-      const ScanFile scan = read_scan_file(scan_path);
-      completed = std::count(scan.results.status.begin(), scan.results.status.end(), Status::ok);
+      report = from_scan(scan_path, integrator, map_dt, newton, completed);
     }
     report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (interrupted()) {

@@ -146,7 +146,7 @@ inline WalkSettings walk_settings(const ScanSpec& spec, double alpha, double dt,
 
 namespace detail {
 
-/// Configuration n's start and the settings of its two runs; writes the start's VLO slot.
+/// Configuration n's start and the settings of its two runs.
 struct Configuration {
   double energy;
   VloState start;
@@ -154,20 +154,21 @@ struct Configuration {
   WalkSettings survival;
 };
 
-inline Configuration configuration(const ScanSpec& spec, std::int64_t n, ScanResults& r) {
+inline Configuration configuration(const ScanSpec& spec, std::int64_t n) {
   const GridIndex g = spec.grid.unflat(n);
   const double alpha = spec.grid.alpha.value(g.alpha);
-  const VloState start{spec.grid.y0(g.alpha, g.y0, spec.model.leg_length), 0.0};
+  return {spec.grid.energy.value(g.energy),
+          {spec.grid.y0(g.alpha, g.y0, spec.model.leg_length), 0.0},
+          walk_settings(spec, alpha, spec.dt, {spec.strides, 0}),
+          walk_settings(spec, alpha, spec.survival_dt, {0, spec.survival_steps})};
+}
+
+/// The recorder of configuration n's stride run; writes the start's VLO slot (index 0).
+inline VloRecorder vlo_recorder(std::int64_t n, VloState start, ScanResults& r) {
   const std::int64_t vlo = n * (r.strides + 1);
   r.y_vlo[vlo] = start.y;
   r.vy_vlo[vlo] = start.vy;
   r.t_vlo[vlo] = 0.0;
-  return {spec.grid.energy.value(g.energy), start, walk_settings(spec, alpha, spec.dt, {spec.strides, 0}),
-          walk_settings(spec, alpha, spec.survival_dt, {0, spec.survival_steps})};
-}
-
-inline VloRecorder vlo_recorder(std::int64_t n, ScanResults& r) {
-  const std::int64_t vlo = n * (r.strides + 1);
   return {&r.y_vlo[vlo], &r.vy_vlo[vlo], &r.t_vlo[vlo], &r.step_length[n * r.strides]};
 }
 
@@ -233,8 +234,8 @@ inline bool run_scan_lockstep(const ScanSpec& spec, std::int64_t begin, std::int
         [&](std::optional<StrideJob>& job) {
           const std::int64_t n = next_stride.fetch_add(1, std::memory_order_relaxed);
           if (n >= end || cancelled.load(std::memory_order_relaxed)) return false;
-          const Configuration c = configuration(spec, n, r);
-          job.emplace(Walker(c.strides, c.energy, c.start), vlo_recorder(n, r), n);
+          const Configuration c = configuration(spec, n);
+          job.emplace(Walker(c.strides, c.energy, c.start), vlo_recorder(n, c.start, r), n);
           return true;
         },
         [&](StrideJob& job) {
@@ -248,11 +249,8 @@ inline bool run_scan_lockstep(const ScanSpec& spec, std::int64_t begin, std::int
           while (n < end && !tests_survival(spec, r, n))
             n = next_survival.fetch_add(1, std::memory_order_relaxed);
           if (n >= end || cancelled.load(std::memory_order_relaxed)) return false;
-          const GridIndex g = spec.grid.unflat(n);
-          const WalkSettings survival =
-              walk_settings(spec, spec.grid.alpha.value(g.alpha), spec.survival_dt, {0, spec.survival_steps});
-          const VloState start{r.y_vlo[n * (r.strides + 1)], 0.0};
-          job.emplace(Walker(survival, spec.grid.energy.value(g.energy), start), NoObserver{}, n);
+          const Configuration c = configuration(spec, n);
+          job.emplace(Walker(c.survival, c.energy, c.start), NoObserver{}, n);
           return true;
         },
         [&](SurvivalJob& job) {
@@ -269,9 +267,9 @@ inline bool run_scan_lockstep(const ScanSpec& spec, std::int64_t begin, std::int
 /// lockstep path of run_scan reproduces bit for bit.
 template <class Walkers = Rk4Walkers>
 void run_configuration(const ScanSpec& spec, std::int64_t n, ScanResults& r, const Walkers& walkers = {}) {
-  const detail::Configuration c = detail::configuration(spec, n, r);
+  const detail::Configuration c = detail::configuration(spec, n);
   auto walk = walkers(c.strides, c.energy, c.start);
-  detail::VloRecorder recorder = detail::vlo_recorder(n, r);
+  detail::VloRecorder recorder = detail::vlo_recorder(n, c.start, r);
   walk.run(recorder);
   detail::record_strides(walk, n, r);
   if (detail::tests_survival(spec, r, n)) {
