@@ -3,10 +3,10 @@
 #include <string>
 #include <vector>
 
+#include <slipwalk/io/error.hpp>
+#include <slipwalk/io/scan_compare.hpp>
+#include <slipwalk/io/scan_file.hpp>
 #include "cli.hpp"
-#include "error.hpp"
-#include "scan_compare.hpp"
-#include "scan_file.hpp"
 
 namespace {
 

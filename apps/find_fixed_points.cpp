@@ -7,13 +7,13 @@
 
 #include <slipwalk/fixed_points.hpp>
 
+#include <slipwalk/io/config.hpp>
+#include <slipwalk/io/error.hpp>
+#include <slipwalk/io/fixed_points_file.hpp>
+#include <slipwalk/io/integrators.hpp>
+#include <slipwalk/io/output_file.hpp>
+#include <slipwalk/io/scan_file.hpp>
 #include "cli.hpp"
-#include "config.hpp"
-#include "error.hpp"
-#include "fixed_points_file.hpp"
-#include "integrators.hpp"
-#include "output_file.hpp"
-#include "scan_file.hpp"
 
 namespace {
 

@@ -5,13 +5,13 @@
 
 #include <slipwalk/scan.hpp>
 
+#include <slipwalk/io/config.hpp>
+#include <slipwalk/io/error.hpp>
+#include <slipwalk/io/integrators.hpp>
+#include <slipwalk/io/output_file.hpp>
+#include <slipwalk/io/progress.hpp>
+#include <slipwalk/io/scan_file.hpp>
 #include "cli.hpp"
-#include "config.hpp"
-#include "error.hpp"
-#include "integrators.hpp"
-#include "output_file.hpp"
-#include "progress.hpp"
-#include "scan_file.hpp"
 
 namespace {
 

@@ -5,11 +5,11 @@
 #include <string>
 #include <vector>
 
+#include <slipwalk/io/config.hpp>
+#include <slipwalk/io/error.hpp>
+#include <slipwalk/io/integrators.hpp>
+#include <slipwalk/io/step_size_study.hpp>
 #include "cli.hpp"
-#include "config.hpp"
-#include "error.hpp"
-#include "integrators.hpp"
-#include "step_size_study.hpp"
 
 namespace {
 

@@ -4,11 +4,11 @@
 
 #include <slipwalk/trajectory.hpp>
 
+#include <slipwalk/io/config.hpp>
+#include <slipwalk/io/error.hpp>
+#include <slipwalk/io/output_file.hpp>
+#include <slipwalk/io/walk_file.hpp>
 #include "cli.hpp"
-#include "config.hpp"
-#include "error.hpp"
-#include "output_file.hpp"
-#include "walk_file.hpp"
 
 namespace {
 

@@ -12,7 +12,6 @@ add_custom_target(slipwalk_revision
 # SUNDIALS include.
 if(SLIPWALK_WITH_CVODE)
   add_library(slipwalk_cvode STATIC cvode_walker.cpp step_size_study.cpp)
-  target_include_directories(slipwalk_cvode PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(slipwalk_cvode PUBLIC slipwalk::core
                                        PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunnonlinsolfixedpoint)
   slipwalk_target_flags(slipwalk_cvode)
@@ -20,6 +19,7 @@ endif()
 
 add_library(slipwalk_io STATIC
   config.cpp
+  file_header.cpp
   fixed_points_file.cpp
   h5.cpp
   integrators.cpp
@@ -30,13 +30,25 @@ add_library(slipwalk_io STATIC
   scan_file.cpp
   walk_file.cpp)
 add_dependencies(slipwalk_io slipwalk_revision)
-target_include_directories(slipwalk_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS}
-                                        PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_compile_definitions(slipwalk_io PUBLIC ${HDF5_DEFINITIONS})
-target_link_libraries(slipwalk_io PUBLIC slipwalk::core ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES}
-                                         CLI11::CLI11 PRIVATE tomlplusplus::tomlplusplus)
+# Its public headers are include/slipwalk/io/ and name no HDF5 type; h5.hpp and
+# file_header.hpp stay private here.
+target_include_directories(slipwalk_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS}
+                                               ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_definitions(slipwalk_io PRIVATE ${HDF5_DEFINITIONS})
+target_link_libraries(slipwalk_io PUBLIC slipwalk::core PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES}
+                                                          tomlplusplus::tomlplusplus)
 target_compile_definitions(slipwalk_io PRIVATE SLIPWALK_WITH_CVODE=$<BOOL:${SLIPWALK_WITH_CVODE}>)
 slipwalk_target_flags(slipwalk_io)
 if(SLIPWALK_WITH_CVODE)
   target_link_libraries(slipwalk_io PUBLIC slipwalk_cvode)
 endif()
+
+# The apps' shared command-line pieces (cli.hpp, CLI11) and the HDF5 layer for the tests that
+# inspect files directly: both private to this tree.
+add_library(slipwalk_cli INTERFACE)
+target_include_directories(slipwalk_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(slipwalk_cli INTERFACE slipwalk_io CLI11::CLI11)
+add_library(slipwalk_h5 INTERFACE)
+target_include_directories(slipwalk_h5 INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(slipwalk_h5 INTERFACE ${HDF5_DEFINITIONS})
+target_link_libraries(slipwalk_h5 INTERFACE slipwalk_io ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES})

@@ -15,8 +15,8 @@
 
 #include <slipwalk/model.hpp>
 
-#include "error.hpp"
-#include "integrators.hpp"
+#include <slipwalk/io/error.hpp>
+#include <slipwalk/io/integrators.hpp>
 
 namespace slipwalk {
 

@@ -1,4 +1,4 @@
-#include "config.hpp"
+#include <slipwalk/io/config.hpp>
 
 #include <toml++/toml.h>
 
@@ -8,7 +8,7 @@
 #include <map>
 #include <sstream>
 
-#include "error.hpp"
+#include <slipwalk/io/error.hpp>
 
 namespace slipwalk {
 namespace {

@@ -1,4 +1,4 @@
-#include "cvode_walker.hpp"
+#include <slipwalk/io/cvode_walker.hpp>
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>

@@ -1,9 +1,10 @@
-#include "fixed_points_file.hpp"
+#include <slipwalk/io/fixed_points_file.hpp>
 
 #include <complex>
 #include <cstdio>
 #include <numeric>
 
+#include "file_header.hpp"
 #include "h5.hpp"
 
 namespace slipwalk {

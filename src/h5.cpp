@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "error.hpp"
+#include <slipwalk/io/error.hpp>
 
 namespace slipwalk::h5 {
 namespace {

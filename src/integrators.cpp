@@ -1,10 +1,9 @@
-#include "integrators.hpp"
+#include <slipwalk/io/integrators.hpp>
 
 #include <cmath>
 #include <cstdio>
 
-#include "error.hpp"
-#include "h5.hpp"
+#include <slipwalk/io/error.hpp>
 
 namespace slipwalk {
 
@@ -36,15 +35,6 @@ std::string describe(const Integrator& integrator, double dt) {
     std::snprintf(text, sizeof text, "%s dt %g s", integrator.name.c_str(), dt);
   }
   return text;
-}
-
-void write_integrator(hid_t object, const Integrator& integrator) {
-  h5::write_attribute(object, "integrator", integrator.name);
-  if (integrator.name == "cvode") {
-    h5::write_attribute(object, "rtol", integrator.cvode.relative_tolerance);
-    h5::write_attribute(object, "atol", integrator.cvode.absolute_tolerance);
-    h5::write_attribute(object, "max_step", integrator.cvode.max_step);
-  }
 }
 
 bool run_scan(const Integrator& integrator, const ScanSpec& spec, std::int64_t begin, std::int64_t end,

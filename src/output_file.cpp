@@ -1,4 +1,4 @@
-#include "output_file.hpp"
+#include <slipwalk/io/output_file.hpp>
 
 #include <unistd.h>
 
@@ -8,7 +8,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "error.hpp"
+#include <slipwalk/io/error.hpp>
 
 namespace slipwalk {
 namespace {

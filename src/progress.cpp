@@ -1,10 +1,10 @@
-#include "progress.hpp"
+#include <slipwalk/io/progress.hpp>
 
 #include <unistd.h>
 
 #include <cstdio>
 
-#include "output_file.hpp"
+#include <slipwalk/io/output_file.hpp>
 
 namespace slipwalk {
 

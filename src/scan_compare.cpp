@@ -1,9 +1,9 @@
-#include "scan_compare.hpp"
+#include <slipwalk/io/scan_compare.hpp>
 
 #include <cmath>
 #include <string>
 
-#include "error.hpp"
+#include <slipwalk/io/error.hpp>
 
 namespace slipwalk {
 namespace {

@@ -1,10 +1,11 @@
-#include "scan_file.hpp"
+#include <slipwalk/io/scan_file.hpp>
 
 #include <numeric>
 #include <vector>
 
-#include "config.hpp"
-#include "error.hpp"
+#include <slipwalk/io/config.hpp>
+#include <slipwalk/io/error.hpp>
+#include "file_header.hpp"
 #include "h5.hpp"
 
 namespace slipwalk {

@@ -1,4 +1,4 @@
-#include "step_size_study.hpp"
+#include <slipwalk/io/step_size_study.hpp>
 
 #include <cmath>
 

@@ -1,9 +1,10 @@
-#include "walk_file.hpp"
+#include <slipwalk/io/walk_file.hpp>
 
 #include <limits>
 #include <numeric>
 #include <vector>
 
+#include "file_header.hpp"
 #include "h5.hpp"
 
 namespace slipwalk {

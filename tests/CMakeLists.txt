@@ -27,7 +27,7 @@ target_link_libraries(make_regression_reference PRIVATE slipwalk::core)
 slipwalk_target_flags(make_regression_reference)
 
 slipwalk_test(app_tests SOURCES apps/scan_grid_app.cpp apps/find_fixed_points_app.cpp apps/walk_app.cpp
-                          apps/compare_scans_app.cpp LIBRARIES slipwalk_io)
+                          apps/compare_scans_app.cpp LIBRARIES slipwalk_h5)
 target_compile_definitions(app_tests PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE:scan_grid>"
                                              SLIPWALK_FIND_FIXED_POINTS="$<TARGET_FILE:find_fixed_points>"
                                              SLIPWALK_WALK="$<TARGET_FILE:walk>"

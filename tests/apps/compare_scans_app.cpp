@@ -2,8 +2,8 @@
 // grid (where built), and bad input refused in one line with a non-zero exit.
 #include <catch2/catch.hpp>
 
+#include <slipwalk/io/scan_file.hpp>
 #include "process.hpp"
-#include "scan_file.hpp"
 
 using namespace slipwalk;
 using namespace slipwalk::testing;

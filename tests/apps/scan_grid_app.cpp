@@ -5,8 +5,8 @@
 #include <csignal>
 #include <thread>
 
+#include <slipwalk/io/scan_file.hpp>
 #include "process.hpp"
-#include "scan_file.hpp"
 
 using namespace slipwalk;
 using namespace slipwalk::testing;

@@ -10,9 +10,9 @@
 
 #include <slipwalk/trajectory.hpp>
 
+#include <slipwalk/io/scan_file.hpp>
 #include "h5.hpp"
 #include "process.hpp"
-#include "scan_file.hpp"
 
 using namespace slipwalk;
 using namespace slipwalk::testing;

@@ -7,10 +7,10 @@
 #include <slipwalk/grid.hpp>
 #include <slipwalk/scan.hpp>
 
+#include <slipwalk/io/cvode_walker.hpp>
 #include "../numeric/vertical_bounce.hpp"
 #include "../regression/reference.hpp"
 #include "../regression/same_results.hpp"
-#include "cvode_walker.hpp"
 
 using namespace slipwalk;
 

@@ -6,7 +6,7 @@
 
 #include <slipwalk/fixed_points.hpp>
 
-#include "cvode_walker.hpp"
+#include <slipwalk/io/cvode_walker.hpp>
 
 using namespace slipwalk;
 

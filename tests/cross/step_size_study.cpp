@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "step_size_study.hpp"
+#include <slipwalk/io/step_size_study.hpp>
 
 using namespace slipwalk;
 

@@ -3,8 +3,8 @@
 
 #include <string>
 
-#include "config.hpp"
-#include "error.hpp"
+#include <slipwalk/io/config.hpp>
+#include <slipwalk/io/error.hpp>
 
 using namespace slipwalk;
 

@@ -1,8 +1,8 @@
 // Comparing two scans: a scan agrees with itself, and a planted difference is found where it is.
 #include <catch2/catch.hpp>
 
-#include "error.hpp"
-#include "scan_compare.hpp"
+#include <slipwalk/io/error.hpp>
+#include <slipwalk/io/scan_compare.hpp>
 
 using namespace slipwalk;
 

@@ -7,8 +7,8 @@
 
 #include <slipwalk/scan.hpp>
 
-#include "integrators.hpp"
-#include "provenance.hpp"
+#include <slipwalk/io/integrators.hpp>
+#include <slipwalk/io/provenance.hpp>
 
 namespace slipwalk {
 

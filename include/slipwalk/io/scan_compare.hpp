@@ -8,7 +8,7 @@
 
 #include <slipwalk/scan.hpp>
 
-#include "scan_file.hpp"
+#include <slipwalk/io/scan_file.hpp>
 
 namespace slipwalk {
 

@@ -9,7 +9,7 @@
 
 #include <slipwalk/walker.hpp>
 
-#include "cvode_walker.hpp"
+#include <slipwalk/io/cvode_walker.hpp>
 
 namespace slipwalk {
 

@@ -3,15 +3,13 @@
 /// The apps' choice of integrator for the walkers: the core's RK4 (at the spec's dt, events
 /// located), or CVODE where this build has it (SLIPWALK_WITH_CVODE). Only integrators.cpp
 /// knows whether it has; the apps ask it.
-#include <hdf5.h>
-
 #include <cstdint>
 #include <string>
 
 #include <slipwalk/fixed_points.hpp>
 #include <slipwalk/scan.hpp>
 
-#include "cvode_walker.hpp"
+#include <slipwalk/io/cvode_walker.hpp>
 
 namespace slipwalk {
 
@@ -31,10 +29,6 @@ std::string validate(const Integrator& integrator);
 /// "rk4 dt <dt> s" or "cvode rtol <rtol> atol <atol>[ max step <h> s]", for reports; `dt` [s]
 /// is RK4's step.
 std::string describe(const Integrator& integrator, double dt);
-
-/// Writes `integrator` as attributes of `object` (a file's root): `integrator`, and for CVODE
-/// `rtol`, `atol` and `max_step`.
-void write_integrator(hid_t object, const Integrator& integrator);
 
 /// run_scan (scan.hpp) with the walkers of `integrator`; throws Error if it is not valid.
 bool run_scan(const Integrator& integrator, const ScanSpec& spec, std::int64_t begin, std::int64_t end,

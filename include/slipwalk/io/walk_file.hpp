@@ -8,7 +8,7 @@
 
 #include <slipwalk/trajectory.hpp>
 
-#include "provenance.hpp"
+#include <slipwalk/io/provenance.hpp>
 
 namespace slipwalk {
 
