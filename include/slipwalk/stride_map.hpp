@@ -17,14 +17,17 @@
 /// seed's example gaits agree to 1e-8 for map dt from 1e-3 to 5e-5 s. A CVODE map is smooth only to its
 /// tolerance, which h = 1e-5 divides: it wants rtol 1e-13 (find_fixed_points' defaults).
 #include <Eigen/Dense>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <complex>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <type_traits>
 
 #include <slipwalk/lockstep.hpp>
+#include <slipwalk/parameters.hpp>
 #include <slipwalk/walker.hpp>
 
 namespace slipwalk {
@@ -35,6 +38,10 @@ struct Stride {
   VloState next;                   ///< z at the next VLO
   double step_length = 0.0;        ///< [m]
   double step_time = 0.0;          ///< VLO to VLO [s]
+  /// The contact sequence of the stride: a walking stride has one touchdown and one take-off;
+  /// where a family of gaits changes its sequence, these change.
+  int touchdowns = 0;
+  int takeoffs = 0;
 };
 
 namespace detail {
@@ -42,6 +49,8 @@ struct NextVlo {
   Stride* out;
   template <class AnyWalker>
   void on_event(const AnyWalker&, const Event& e) {
+    if (e.kind == EventKind::touchdown) ++out->touchdowns;
+    if (e.kind == EventKind::takeoff) ++out->takeoffs;
     if (e.kind != EventKind::vlo) return;
     out->next = {e.state.y, e.state.vy};
     out->step_length = e.step_length;
@@ -123,6 +132,67 @@ StrideJacobian stride_jacobian(const WalkSettings& settings, double energy, VloS
   }
   j.ok = true;
   return j;
+}
+
+/// How stride_derivatives computes its derivatives.
+enum class JacobianMethod : std::int8_t {
+  /// Central differences of P with steps h and h/2, Richardson-extrapolated (which cancels their
+  /// h^2 error): 4 strides a column at each step.
+  differences,
+};
+
+struct DerivativeOptions {
+  JacobianMethod method = JacobianMethod::differences;
+  /// h for z [m, m/s]; for a parameter p, h max(|p|, 1) in p's units (see parameters.hpp).
+  double difference_step = 1e-6;
+};
+
+/// P(z) and its derivatives at the map point (settings, energy).
+struct StrideDerivatives {
+  Stride stride;                                ///< P(z)
+  bool ok = false;                              ///< P and every stride the derivatives needed completed
+  Eigen::Matrix2d dz = Eigen::Matrix2d::Zero(); ///< dP/dz
+  /// dP/dp: column index_of(p) for each parameter asked for, zero for the others.
+  Eigen::Matrix<double, 2, kParameterCount> dp = Eigen::Matrix<double, 2, kParameterCount>::Zero();
+};
+
+/// P(z) with dP/dz and dP/dp for `parameters` (only `settings`' goal is ignored).
+template <class Walkers = Rk4Walkers>
+StrideDerivatives stride_derivatives(const WalkSettings& settings, double energy, VloState z,
+                                     ParameterSet parameters = {}, const DerivativeOptions& options = {},
+                                     const Walkers& walkers = {}) {
+  StrideDerivatives d;
+  d.stride = stride(settings, energy, z, walkers);
+  if (d.stride.status != Status::ok) return d;
+  const double h = options.difference_step;
+  const StrideJacobian coarse = stride_jacobian(settings, energy, z, h, walkers);
+  const StrideJacobian fine = stride_jacobian(settings, energy, z, 0.5 * h, walkers);
+  if (!coarse.ok || !fine.ok) return d;
+  d.dz = (4.0 * fine.matrix - coarse.matrix) / 3.0;
+  for (Parameter p : kParameters) {
+    if (!parameters.test(index_of(p))) continue;
+    const double step = h * std::max(std::fabs(parameter_value(settings, energy, p)), 1.0);
+    // The central difference of P in p with step `delta`, or nothing where a stride fails.
+    const auto central = [&](double delta) -> std::optional<Eigen::Vector2d> {
+      Eigen::Vector2d sides[2];
+      for (int side = 0; side < 2; ++side) {
+        WalkSettings moved = settings;
+        double moved_energy = energy;
+        set_parameter(moved, moved_energy, p,
+                      parameter_value(settings, energy, p) + (side == 0 ? delta : -delta));
+        const Stride q = stride(moved, moved_energy, z, walkers);
+        if (q.status != Status::ok) return std::nullopt;
+        sides[side] = {q.next.y, q.next.vy};
+      }
+      return (sides[0] - sides[1]) / (2.0 * delta);
+    };
+    const std::optional<Eigen::Vector2d> wide = central(step);
+    const std::optional<Eigen::Vector2d> narrow = central(0.5 * step);
+    if (!wide || !narrow) return d;
+    d.dp.col(index_of(p)) = (4.0 * *narrow - *wide) / 3.0;
+  }
+  d.ok = true;
+  return d;
 }
 
 /// Eigenvalues and eigenvectors of a 2x2 Jacobian.
@@ -230,11 +300,10 @@ FixedPoint refine_fixed_point(const WalkSettings& settings, double energy, VloSt
   // which cancels the central differences' h^2 error. It matters where the map curves sharply:
   // at a gait whose VLO lies a fraction of a millimetre above the touchdown height, h = 1e-5
   // and 1e-6 alone give eigenvalues 8e-4 apart, extrapolated 4e-7.
-  const double h = options.difference_step;
-  const StrideJacobian coarse = stride_jacobian(settings, energy, z, h, walkers);
-  const StrideJacobian fine = stride_jacobian(settings, energy, z, 0.5 * h, walkers);
-  if (!coarse.ok || !fine.ok) return fp;
-  fp.jacobian = (4.0 * fine.matrix - coarse.matrix) / 3.0;
+  const StrideDerivatives d = stride_derivatives(
+      settings, energy, z, {}, {JacobianMethod::differences, options.difference_step}, walkers);
+  if (!d.ok) return fp;
+  fp.jacobian = d.dz;
   fp.eig = eigenpairs(fp.jacobian);
   if (!fp.eig.ok) return fp;
   fp.converged = true;

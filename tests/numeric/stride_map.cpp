@@ -145,3 +145,35 @@ TEST_CASE("A fixed point found in point mode is found from a scan with a nearby 
   CHECK(!from_scan.candidates.empty());
   CHECK(std::count_if(from_scan.gaits.begin(), from_scan.gaits.end(), same_z) == 1);
 }
+
+TEST_CASE("Each column of dP/dp predicts P at a parameter moved well beyond the difference step",
+          "[numeric][stride_map]") {
+  // First-order Taylor: |P(p + delta) - P(p) - dP/dp delta| = O(delta^2). At delta = 1e-4 of
+  // each parameter's scale, a hundred times the difference step, a wrong column (a sign, a
+  // factor, another parameter's) misses by about the change itself, a right one by 0.3 % of it
+  // (the map curves most in E, m and g, through vx = sqrt(2 (E - V) / m)).
+  const WalkSettings settings = map_at(17);
+  const double energy = 807.0;
+  const VloState z = stable_gait().z;
+  ParameterSet all;
+  all.set();
+  const StrideDerivatives d = stride_derivatives(settings, energy, z, all);
+  REQUIRE(d.ok);
+  for (Parameter p : kParameters) {
+    const double delta = 1e-4 * std::max(std::fabs(parameter_value(settings, energy, p)), 1.0);
+    WalkSettings moved = settings;
+    double moved_energy = energy;
+    set_parameter(moved, moved_energy, p, parameter_value(settings, energy, p) + delta);
+    const Stride q = stride(moved, moved_energy, z);
+    REQUIRE(q.status == Status::ok);
+    const Eigen::Vector2d predicted =
+        Eigen::Vector2d(d.stride.next.y, d.stride.next.vy) + d.dp.col(index_of(p)) * delta;
+    const double error = (Eigen::Vector2d(q.next.y, q.next.vy) - predicted).norm();
+    const double change =
+        (Eigen::Vector2d(q.next.y, q.next.vy) - Eigen::Vector2d(d.stride.next.y, d.stride.next.vy)).norm();
+    INFO(parameter_name(p) << ": dP/dp " << d.dp.col(index_of(p)).transpose() << ", change " << change
+                           << ", Taylor error " << error);
+    CHECK(change > 0.0);
+    CHECK(error < 1e-2 * change);
+  }
+}
