@@ -67,11 +67,10 @@ void print_counts(const FixedPointsReport& r, std::int64_t completed) {
         "Newton to |P(z) - z| < %.0e: %lld of %zu candidates converged, to %zu distinct fixed points\n",
         r.newton.tolerance, static_cast<long long>(converged), r.candidates.size(), r.gaits.size());
   }
-  std::printf(
-      "%zu fixed point%s: %lld stable, %lld unstable (rules %s, map by %s, difference step %g); %.2f s\n",
-      r.gaits.size(), r.gaits.size() == 1 ? "" : "s", static_cast<long long>(stable),
-      static_cast<long long>(r.gaits.size() - stable), std::string(rules_name(r.rules)).c_str(),
-      describe(r.integrator, r.map_dt).c_str(), r.newton.difference_step, r.wall_seconds);
+  std::printf("%zu fixed point%s: %lld stable, %lld unstable (rules %s, map by %s, Jacobian %s); %.2f s\n",
+              r.gaits.size(), r.gaits.size() == 1 ? "" : "s", static_cast<long long>(stable),
+              static_cast<long long>(r.gaits.size() - stable), std::string(rules_name(r.rules)).c_str(),
+              describe(r.integrator, r.map_dt).c_str(), describe(r.newton).c_str(), r.wall_seconds);
 }
 
 } // namespace
@@ -110,11 +109,16 @@ int main(int argc, char** argv) {
   Overrides<WalkSettings> model_options;
   add_model_options(app, model_options, [](WalkSettings& s) -> ModelParameters& { return s.model; });
   app.add_option("--map-dt", map_dt, "RK4 step of the stride map [s]")->capture_default_str();
+  std::string jacobian = "variational";
+  CLI::Option* jacobian_option = app.add_option(
+      "--jacobian", jacobian,
+      "how the stride map's Jacobian is computed: variational (exact, from the stride itself; rk4) or "
+      "differences (Richardson-extrapolated central differences, the cross-check; always with cvode)");
   CLI::Option* difference_option =
       app.add_option(
              "--difference-step", newton.difference_step,
-             "step of the Jacobian's central differences [m, m/s] (1e-5 with cvode, whose map is smooth "
-             "only to its tolerance)")
+             "with --jacobian differences: the step of the central differences [m, m/s] (1e-5 with cvode, "
+             "whose map is smooth only to its tolerance)")
           ->capture_default_str();
   app.add_option("--tolerance", newton.tolerance, "Newton's tolerance on |P(z) - z|")->capture_default_str();
   CLI::Option* output_option =
@@ -137,7 +141,17 @@ int main(int argc, char** argv) {
       throw Error("--rules and --guess are for point mode; a scan file brings its own rules");
     }
     integrator_options.check();
-    if (integrator.name == "cvode" && difference_option->count() == 0) newton.difference_step = 1e-5;
+    newton.jacobian = parse_jacobian(jacobian);
+    if (integrator.name == "cvode") {
+      if (jacobian_option->count() > 0 && newton.jacobian == JacobianMethod::variational) {
+        throw Error("--jacobian variational is for rk4; CVODE maps are differentiated by differences");
+      }
+      newton.jacobian = JacobianMethod::differences;
+      if (difference_option->count() == 0) newton.difference_step = 1e-5;
+    }
+    if (difference_option->count() > 0 && newton.jacobian != JacobianMethod::differences) {
+      throw Error("--difference-step applies to --jacobian differences only");
+    }
     if (threads_option->count() > 0) {
       if (threads < 1) throw Error("--threads must be at least 1, got " + std::to_string(threads));
       omp_set_num_threads(threads);

@@ -83,7 +83,9 @@ void keep(const T& v) {
 /// ns per RK4 step of the step kernel alone (no events): one walker's, or a pack of `L` lanes'.
 template <class T>
 double kernel_ns(bool double_support, int steps, int repeats) {
-  const LegConstants legs{ModelParameters{}};
+  const ModelConstants<> c = model_constants(ModelParameters{});
+  const ModelConstants<T> legs{T(c.mass), T(c.rest_length), T(c.stiffness), T(c.stiffness_per_mass),
+                               T(c.gravity)};
   const T lead(0.3);
   const T trail(-0.3);
   const auto f = [&](const State<T>& s) {
@@ -108,56 +110,48 @@ double kernel_ns(bool double_support, int steps, int repeats) {
 }
 
 #ifdef SLIPWALK_WITH_ODEINT
-/// The scan as a straightforward Boost.Odeint program does it: one configuration at a time,
-/// runge_kutta4's do_step, transitions taken at the first step past each guard. Returns RK4
-/// steps. It is a speed baseline only (its transitions are the seed's energy-gaining ones).
-std::int64_t odeint_scan(const ScanSpec& spec) {
+/// The walker as a straightforward Boost.Odeint program integrates it: runge_kutta4's do_step,
+/// each event taken at the end of the first step past its guard (as the seed did), under the
+/// phase machine of every other integrator (its guards, resets and failures). A speed baseline.
+class OdeintWalker : public PhaseMachine<OdeintWalker> {
+ public:
   using Vec = std::array<double, 4>;
-  boost::numeric::odeint::runge_kutta4<Vec> stepper;
-  const ModelParameters& p = spec.model;
-  std::int64_t total = 0;
-  for (std::int64_t n = 0; n < spec.grid.size(); ++n) {
-    const GridIndex g = spec.grid.unflat(n);
-    const double alpha = spec.grid.alpha.value(g.alpha);
-    const double y0 = spec.grid.y0(g.alpha, g.y0, p.leg_length);
-    const double e = spec.grid.energy.value(g.energy);
-    const double v2 = 2.0 * (e - vlo_potential(p, y0)) / p.mass;
-    if (v2 < 0.0) continue;
-    Vec x{0.0, y0, std::sqrt(v2), 0.0};
-    double lead = 0.0, trail = 0.0, t = 0.0;
-    int phase = 1, vlos = 0; // 0 single before VLO, 1 single after, 2 double
-    const auto rhs = [&](const Vec& s, Vec& d, double) {
-      const auto pull = [&](double toe, double& ax, double& ay) {
-        const double dx = s[0] - toe, l = std::sqrt(dx * dx + s[1] * s[1]);
-        const double f = std::max(p.stiffness * (p.leg_length - l), 0.0) / (p.mass * l);
-        ax += f * dx;
-        ay += f * s[1];
-      };
-      d = {s[2], s[3], 0.0, -p.gravity};
-      pull(lead, d[2], d[3]);
-      if (phase == 2) pull(trail, d[2], d[3]);
+  using PhaseMachine::PhaseMachine;
+
+  template <class Observer>
+  void step(Observer& observer) {
+    start(observer);
+    if (status_ != Status::running) return;
+    Vec x{flow_.s.x, flow_.s.y, flow_.s.vx, flow_.s.vy};
+    const auto rhs = [this](const Vec& v, Vec& d, double) {
+      const State<> f = evaluate({v[0], v[1], v[2], v[3]}).derivative;
+      d = {f.x, f.y, f.vx, f.vy};
     };
-    while (vlos < spec.strides && t < 10.0) {
-      stepper.do_step(rhs, x, t, spec.dt);
-      t += spec.dt;
-      ++total;
-      if (x[2] < 0.0 || x[1] < 0.0 || x[1] > p.leg_length) break;
-      if (phase == 0 && x[0] >= lead) {
-        ++vlos;
-        phase = 1;
-      } else if (phase == 1 && x[1] <= p.leg_length * std::sin(alpha)) {
-        trail = lead;
-        lead = x[0] + p.leg_length * std::cos(alpha);
-        phase = 2;
-      } else if (phase == 2 && std::hypot(x[0] - trail, x[1]) >= p.leg_length) {
-        phase = 0;
-      } else if (phase == 2 && x[0] > lead) {
-        break;
-      }
+    stepper_.do_step(rhs, x, flow_.t, settings_.dt);
+    ++steps_taken_;
+    const State<> end{x[0], x[1], x[2], x[3]};
+    const Evaluation<> e = evaluate(end);
+    const StepCheck<bool> check =
+        check_step_end(flow_, mode_, end, e, settings_.rules, settings_.dt, settings_.max_stride_time);
+    accept_step(flow_, mode_, end, e, true, check.armed, settings_.dt);
+    for (const GuardRule& r : kGuardRules) {
+      if (check.fired[static_cast<std::size_t>(r.guard)]) return apply(r.guard, observer);
     }
+    if (check.timeout) finish(Status::timeout, observer);
   }
-  return total;
-}
+
+  std::int64_t integration_steps() const { return steps_taken_; }
+
+ private:
+  boost::numeric::odeint::runge_kutta4<Vec> stepper_;
+  std::int64_t steps_taken_ = 0;
+};
+
+struct OdeintWalkers {
+  OdeintWalker operator()(const WalkSettings& settings, double energy, VloState start) const {
+    return OdeintWalker(settings, energy, start);
+  }
+};
 #endif
 
 } // namespace
@@ -217,8 +211,14 @@ int main(int argc, char** argv) {
   {
     ScanSpec strides_only;
     strides_only.survival_steps = 0;
-    std::int64_t odeint_steps = 0;
-    const Timing odeint = median_time(repeats, [&] { odeint_steps = odeint_scan(strides_only); });
+    ScanSpec unlocated = strides_only; // the Odeint program takes events at step ends
+    unlocated.locate_events = false;
+    ScanResults o(unlocated);
+    const Timing odeint = median_time(repeats, [&] {
+      o = ScanResults(unlocated);
+      run_scan(unlocated, 0, unlocated.grid.size(), o, {1, {}}, OdeintWalkers{});
+    });
+    const std::int64_t odeint_steps = summarize(unlocated, o).integration_steps;
     ScanResults y(strides_only);
     const Timing ours = median_time(repeats, [&] {
       y = ScanResults(strides_only);
@@ -228,23 +228,24 @@ int main(int argc, char** argv) {
     const double odeint_ns = odeint.wall * 1e9 / double(odeint_steps);
     const double our_ns = ours.wall * 1e9 / our_steps;
     std::printf(
-        "\n2-stride scan, 1 thread: a Boost.Odeint runge_kutta4 loop %.3f s, %lld steps, %.1f ns/step; "
-        "slipwalk %.3f s, %.0f steps, %.1f ns/step: %.2fx less time per step\n",
+        "\n2-stride scan, 1 thread: Boost.Odeint's runge_kutta4, one walker at a time, events at step ends, "
+        "%.3f s, %lld steps, %.1f ns/step; slipwalk %.3f s, %.0f steps, %.1f ns/step: %.2fx less time per "
+        "step\n",
         odeint.wall, static_cast<long long>(odeint_steps), odeint_ns, ours.wall, our_steps, our_ns,
         odeint_ns / our_ns);
   }
 #endif
 
-  using Pack = std::experimental::fixed_size_simd<double, detail::kLanes>;
+  using Pack = detail::Lanes<kLanes>::Pack;
   constexpr int kKernelSteps = 2000000;
   std::printf("\nRK4 step kernel (no events), ns per step and trajectory, 1 thread:\n");
   std::printf("  %-22s %10.1f single support %10.1f double support\n", "one trajectory",
               kernel_ns<double>(false, kKernelSteps, repeats),
               kernel_ns<double>(true, kKernelSteps, repeats));
   std::printf("  %-22s %10.1f single support %10.1f double support\n",
-              (std::to_string(detail::kLanes) + " lanes in lockstep").c_str(),
-              kernel_ns<Pack>(false, kKernelSteps / detail::kLanes, repeats),
-              kernel_ns<Pack>(true, kKernelSteps / detail::kLanes, repeats));
+              (std::to_string(kLanes) + " lanes in lockstep").c_str(),
+              kernel_ns<Pack>(false, kKernelSteps / kLanes, repeats),
+              kernel_ns<Pack>(true, kKernelSteps / kLanes, repeats));
 
   const Timing pipeline = median_time(repeats, [&] {
     ScanResults x(spec);

@@ -71,7 +71,7 @@ int right_hand_side(sunrealtype, N_Vector y, N_Vector derivative, void* walker) 
 int guard_values(sunrealtype, N_Vector y, sunrealtype* g, void* walker) {
   const auto& w = *static_cast<const CvodeWalker*>(walker);
   const State<> s = to_state(y);
-  const Evaluation e = w.evaluate(s);
+  const Evaluation<> e = w.evaluate(s);
   const ActiveGuards active = w.active_guards();
   for (int i = 0; i < kRootFunctions; ++i)
     g[i] = i < active.count ? w.guard_value(active.guards[i], s, e) : 1.0;
@@ -180,16 +180,16 @@ std::int64_t CvodeWalker::integration_steps() const { return cvode_ ? cvode_->st
 
 void CvodeWalker::restart() {
   if (cvode_) {
-    cvode_->restart(t_, s_);
+    cvode_->restart(flow_.t, flow_.s);
   } else {
-    cvode_ = std::make_unique<detail::CvodeIntegrator>(*this, options_, t_, s_);
+    cvode_ = std::make_unique<detail::CvodeIntegrator>(*this, options_, flow_.t, flow_.s);
   }
 }
 
 CvodeWalker::Advance CvodeWalker::advance() {
-  Advance a{Advance::Kind::step, t_, s_, Guard::vlo};
+  Advance a{Advance::Kind::step, flow_.t, flow_.s, Guard::vlo};
   // In one-step mode CVODE takes `tout` only for the direction and scale of its first step.
-  const int flag = cvode_->step(t_ + settings_.max_stride_time, a.t, a.state);
+  const int flag = cvode_->step(flow_.t + settings_.max_stride_time, a.t, a.state);
   if (flag == CV_ROOT_RETURN) {
     a.kind = Advance::Kind::root;
     a.guard = active_guards().guards[cvode_->first_root()];

@@ -39,6 +39,7 @@ void write_fixed_points_file(const std::string& path, const FixedPointsReport& r
   write_integrator(root, r.integrator);
   write_model(root, r.model);
   h5::write_attribute(root, "map_dt", r.map_dt);
+  h5::write_attribute(root, "jacobian", std::string(jacobian_name(r.newton.jacobian)));
   h5::write_attribute(root, "difference_step", r.newton.difference_step);
   h5::write_attribute(root, "newton_tolerance", r.newton.tolerance);
   h5::write_attribute(root, "wall_seconds", r.wall_seconds);

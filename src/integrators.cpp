@@ -37,6 +37,20 @@ std::string describe(const Integrator& integrator, double dt) {
   return text;
 }
 
+JacobianMethod parse_jacobian(const std::string& name) {
+  for (JacobianMethod m : {JacobianMethod::variational, JacobianMethod::differences}) {
+    if (name == jacobian_name(m)) return m;
+  }
+  throw Error("unknown Jacobian method '" + name.substr(0, 40) + "' (choose variational or differences)");
+}
+
+std::string describe(const NewtonOptions& newton) {
+  if (newton.jacobian == JacobianMethod::variational) return "variational";
+  char text[64];
+  std::snprintf(text, sizeof text, "differences, step %g", newton.difference_step);
+  return text;
+}
+
 bool run_scan(const Integrator& integrator, const ScanSpec& spec, std::int64_t begin, std::int64_t end,
               ScanResults& results, const ScanOptions& options) {
   if (const std::string problem = validate(integrator); !problem.empty()) throw Error(problem);

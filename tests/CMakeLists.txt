@@ -13,10 +13,10 @@ function(slipwalk_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
-slipwalk_test(unit_tests SOURCES unit/grid.cpp unit/walker.cpp unit/config.cpp unit/trajectory.cpp
-                           unit/scan_compare.cpp LIBRARIES slipwalk_io)
+slipwalk_test(unit_tests SOURCES unit/grid.cpp unit/model.cpp unit/guards.cpp unit/walker.cpp unit/lockstep.cpp
+                           unit/config.cpp unit/trajectory.cpp unit/scan_compare.cpp LIBRARIES slipwalk_io)
 slipwalk_test(numeric_tests SOURCES numeric/rk4_order.cpp numeric/event_location.cpp numeric/energy.cpp
-                             numeric/stride_map.cpp)
+                             numeric/stride_map.cpp numeric/continuity.cpp numeric/variational.cpp)
 
 slipwalk_test(regression_tests SOURCES regression/seed_subset.cpp)
 target_compile_definitions(regression_tests PRIVATE SLIPWALK_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

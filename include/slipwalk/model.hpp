@@ -13,14 +13,17 @@
 ///   energy:   E = m (vx^2 + vy^2) / 2 + m g y + sum_i k (l0 - l_i)^2 / 2 over compressed legs
 ///
 /// The sum runs over the legs in contact: one in single support, two in double support. The
-/// functions here are templates on the number type so that one definition serves the scalar
-/// walker and the lockstep batch of the scan (where T is a pack of lanes); both then perform the
-/// same IEEE operations in the same order and give bit-identical results.
+/// functions here are templates on the number type so that one definition serves the single
+/// walker and the lockstep batch of the scan (where T is a pack of lanes, each lane a walker
+/// with its own model); both then perform the same IEEE operations in the same order and give
+/// bit-identical results.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include <slipwalk/detail/inline.hpp>
+#include <slipwalk/detail/lanes.hpp>
 
 namespace slipwalk {
 
@@ -61,22 +64,30 @@ SLIPWALK_INLINE State<T> operator*(double h, const State<T>& a) {
   return {h * a.x, h * a.y, h * a.vx, h * a.vy};
 }
 
-/// Constants of the right-hand side, derived once from ModelParameters.
-struct LegConstants {
-  explicit LegConstants(const ModelParameters& p)
-      : rest_length(p.leg_length), stiffness_per_mass(p.stiffness / p.mass), gravity(p.gravity) {}
-  double rest_length;        ///< l0 [m]
-  double stiffness_per_mass; ///< k / m [1/s^2]
-  double gravity;            ///< g [m/s^2]
+/// The model's constants as the right-hand side, the guards and the energy read them: T is
+/// double, or a pack of lanes in which each lane is a walker with a model of its own.
+template <class T = double>
+struct ModelConstants {
+  T mass;               ///< m [kg]
+  T rest_length;        ///< l0 [m]
+  T stiffness;          ///< k [N/m]
+  T stiffness_per_mass; ///< k / m [1/s^2]
+  T gravity;            ///< g [m/s^2]
 };
+
+inline ModelConstants<> model_constants(const ModelParameters& p) {
+  return {p.mass, p.leg_length, p.stiffness, p.stiffness / p.mass, p.gravity};
+}
 
 /// Acceleration a leg with its toe at `toe` [m] gives the mass, and the leg's length [m].
 /// F / (m l) = (k/m) (l0 / l - 1): one square root and one division.
 template <class T>
 struct LegPull {
-  T ax;     ///< [m/s^2]
-  T ay;     ///< [m/s^2]
-  T length; ///< l [m]
+  T ax;         ///< [m/s^2]
+  T ay;         ///< [m/s^2]
+  T length;     ///< l [m]
+  T ratio;      ///< l0 / l
+  T per_length; ///< (k/m) (l0 / l - 1), zero where clipped [1/s^2]
 };
 
 /// With `clip` the force of a leg longer than l0 is zero (a leg pushes, never pulls). Without it
@@ -85,22 +96,95 @@ struct LegPull {
 /// stretched leg, and a smooth right-hand side there keeps that step's interpolant, and so
 /// the located root, accurate to O(dt^4). Clipped, the kink would cost it two orders.
 template <class T, class Toe>
-SLIPWALK_INLINE LegPull<T> leg_pull(const State<T>& s, const Toe& toe, const LegConstants& c, bool clip) {
+SLIPWALK_INLINE LegPull<T> leg_pull(const State<T>& s, const Toe& toe, const ModelConstants<T>& c,
+                                    bool clip) {
   using std::max; // for packs of lanes, argument-dependent lookup finds their own sqrt and max
   using std::sqrt;
   const T d = s.x - toe;
   const T length = sqrt(d * d + s.y * s.y);
-  T per_length = c.stiffness_per_mass * (c.rest_length / length - 1.0);
+  const T ratio = c.rest_length / length;
+  T per_length = c.stiffness_per_mass * (ratio - 1.0);
   if (clip) per_length = max(per_length, T(0.0));
-  return {per_length * d, per_length * s.y, length};
+  return {per_length * d, per_length * s.y, length, ratio, per_length};
 }
 
-/// Total energy [J] of the mass with the given leg lengths; a leg longer than l0 stores nothing.
+/// Which legs' forces are clipped at zero (see leg_pull).
+struct Clipping {
+  bool lead;
+  bool trail;
+};
+
+/// The legs in contact: the stance (leading) leg always, the trailing leg in double support.
+template <class T = double, class M = bool>
+struct Contacts {
+  T lead_toe;       ///< [m]
+  T trail_toe;      ///< [m], meaningful in double support
+  M double_support; ///< both legs on the ground
+};
+
+/// Derivative of the state and the leg lengths it used: the guards and the energy need them.
+template <class T = double>
+struct Evaluation {
+  State<T> derivative;
+  T lead_length;  ///< [m]
+  T trail_length; ///< [m], double support only
+};
+
+enum class Leg : std::int8_t { lead, trail };
+
+/// An observer of the legs' pulls that observes nothing (see evaluate).
+struct NoLegs {
+  template <class T>
+  SLIPWALK_INLINE void operator()(Leg, const LegPull<T>&) const {}
+};
+
+/// The right-hand side with contacts `c` (seed Eqs. 1-4). Where no walker (no lane) is in double
+/// support the trailing leg's square root and division, half the cost, are skipped; where some
+/// are, every lane computes it and the others add zero, as the single walker does too.
+/// `on_leg(Leg, pull)` sees each leg's pull as it is computed: the variational walker takes the
+/// derivative of the right-hand side from them, without a second square root.
+template <class T, class M, class OnLeg = NoLegs>
+SLIPWALK_INLINE Evaluation<T> evaluate(const State<T>& s, const Contacts<T, M>& c, const ModelConstants<T>& m,
+                                       Clipping clip, OnLeg&& on_leg = {}) {
+  const LegPull<T> lead = leg_pull(s, c.lead_toe, m, clip.lead);
+  on_leg(Leg::lead, lead);
+  if (detail::none_of(c.double_support)) {
+    return {{s.vx, s.vy, lead.ax + T(0.0), lead.ay + T(0.0) - m.gravity}, lead.length, T(0.0)};
+  }
+  const LegPull<T> trail = leg_pull(s, c.trail_toe, m, clip.trail);
+  on_leg(Leg::trail, trail);
+  return {{s.vx, s.vy, lead.ax + detail::select(c.double_support, trail.ax, T(0.0)),
+           lead.ay + detail::select(c.double_support, trail.ay, T(0.0)) - m.gravity},
+          lead.length,
+          trail.length};
+}
+
+/// Energy [J] in a spring of stiffness k [N/m] and rest length l0 [m] at `length` [m]; a leg
+/// longer than l0 stores nothing.
+template <class T>
+SLIPWALK_INLINE T spring_energy(const T& stiffness, const T& rest_length, const T& length) {
+  const T compression = rest_length - length;
+  return detail::select(compression > 0.0, 0.5 * stiffness * compression * compression, T(0.0));
+}
+
+/// Total energy [J] at `s` with the leg lengths of `e`: kinetic, gravitational, and the springs
+/// of the legs in contact.
+template <class T, class M>
+SLIPWALK_INLINE T total_energy(const State<T>& s, const Evaluation<T>& e, const M& double_support,
+                               const ModelConstants<T>& m) {
+  const T kinetic = 0.5 * m.mass * (s.vx * s.vx + s.vy * s.vy);
+  const T energy =
+      kinetic + m.mass * m.gravity * s.y + spring_energy(m.stiffness, m.rest_length, e.lead_length);
+  return energy +
+         detail::select(double_support, spring_energy(m.stiffness, m.rest_length, e.trail_length), T(0.0));
+}
+
+/// Energy [J] in one leg of the model at `length` [m].
 inline double spring_energy(const ModelParameters& p, double length) {
-  const double compression = p.leg_length - length;
-  return compression > 0.0 ? 0.5 * p.stiffness * compression * compression : 0.0;
+  return spring_energy(p.stiffness, p.leg_length, length);
 }
 
+/// Kinetic and gravitational energy [J] of the mass at `s`.
 inline double mechanical_energy(const ModelParameters& p, const State<>& s) {
   return 0.5 * p.mass * (s.vx * s.vx + s.vy * s.vy) + p.mass * p.gravity * s.y;
 }

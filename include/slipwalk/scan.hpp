@@ -196,12 +196,6 @@ inline bool tests_survival(const ScanSpec& spec, const ScanResults& r, std::int6
   return r.status[n] == Status::ok && spec.survival_steps > 0;
 }
 
-/// Lanes of the lockstep batch. Measured on AVX-512 (Sapphire Rapids), ns per RK4 step in the
-/// same run: 4 lanes 18.5, 8 lanes 27, 16 lanes 75 (a step's 16-lane packs no longer fit the
-/// registers), one walker alone 52. The square root and the division dominate; four lanes in a
-/// 256-bit register keep them busy with the fewest lanes left waiting for a double-support lane.
-inline constexpr int kLanes = 4;
-
 struct StrideJob {
   Walker walker;
   VloRecorder observer;
@@ -235,7 +229,7 @@ inline bool run_scan_lockstep(const ScanSpec& spec, std::int64_t begin, std::int
           const std::int64_t n = next_stride.fetch_add(1, std::memory_order_relaxed);
           if (n >= end || cancelled.load(std::memory_order_relaxed)) return false;
           const Configuration c = configuration(spec, n);
-          job.emplace(Walker(c.strides, c.energy, c.start), vlo_recorder(n, c.start, r), n);
+          job.emplace(StrideJob{Walker(c.strides, c.energy, c.start), vlo_recorder(n, c.start, r), n});
           return true;
         },
         [&](StrideJob& job) {
@@ -250,7 +244,7 @@ inline bool run_scan_lockstep(const ScanSpec& spec, std::int64_t begin, std::int
             n = next_survival.fetch_add(1, std::memory_order_relaxed);
           if (n >= end || cancelled.load(std::memory_order_relaxed)) return false;
           const Configuration c = configuration(spec, n);
-          job.emplace(Walker(c.survival, c.energy, c.start), NoObserver{}, n);
+          job.emplace(SurvivalJob{Walker(c.survival, c.energy, c.start), NoObserver{}, n});
           return true;
         },
         [&](SurvivalJob& job) {

@@ -24,10 +24,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <string_view>
 #include <type_traits>
 
 #include <slipwalk/lockstep.hpp>
 #include <slipwalk/parameters.hpp>
+#include <slipwalk/variational.hpp>
 #include <slipwalk/walker.hpp>
 
 namespace slipwalk {
@@ -95,10 +97,10 @@ std::array<Stride, N> strides(const WalkSettings& settings, double energy, const
     WalkSettings one = settings;
     one.goal = {1, 0};
     std::size_t next = 0;
-    Lockstep<static_cast<int>(N), detail::MapJob>::run(
+    Lockstep<kLanes, detail::MapJob>::run(
         [&](std::optional<detail::MapJob>& job) {
           if (next == N) return false;
-          job.emplace(Walker(one, energy, zs[next]), detail::NextVlo{&out[next]});
+          job.emplace(detail::MapJob{Walker(one, energy, zs[next]), detail::NextVlo{&out[next]}});
           ++next;
           return true;
         },
@@ -136,14 +138,21 @@ StrideJacobian stride_jacobian(const WalkSettings& settings, double energy, VloS
 
 /// How stride_derivatives computes its derivatives.
 enum class JacobianMethod : std::int8_t {
+  /// The variational equations along the RK4 steps of the stride itself (variational.hpp): one
+  /// stride, exact to RK4's accuracy. RK4 walkers only; others fall back to differences.
+  variational,
   /// Central differences of P with steps h and h/2, Richardson-extrapolated (which cancels their
-  /// h^2 error): 4 strides a column at each step.
+  /// h^2 error): 4 strides a column at each step. The cross-check.
   differences,
 };
 
+constexpr std::string_view jacobian_name(JacobianMethod m) {
+  return m == JacobianMethod::variational ? "variational" : "differences";
+}
+
 struct DerivativeOptions {
-  JacobianMethod method = JacobianMethod::differences;
-  /// h for z [m, m/s]; for a parameter p, h max(|p|, 1) in p's units (see parameters.hpp).
+  JacobianMethod method = JacobianMethod::variational;
+  /// Differences: h for z [m, m/s]; for a parameter p, h max(|p|, 1) in p's units.
   double difference_step = 1e-6;
 };
 
@@ -156,11 +165,57 @@ struct StrideDerivatives {
   Eigen::Matrix<double, 2, kParameterCount> dp = Eigen::Matrix<double, 2, kParameterCount>::Zero();
 };
 
+namespace detail {
+
+/// One stride of a walker with the tangent in `parameters`, its derivatives read at the VLO.
+template <int P>
+StrideDerivatives variational_stride(const WalkSettings& settings, double energy, VloState z,
+                                     const std::array<Parameter, P>& parameters) {
+  using Tangent = Sensitivity<P>;
+  struct AtVlo {
+    StrideDerivatives* out;
+    NextVlo stride{&out->stride};
+    void on_event(const BasicWalker<Tangent>& w, const Event& e) {
+      stride.on_event(w, e);
+      if (e.kind != EventKind::vlo) return;
+      const typename Tangent::Matrix& d = w.tangent().state();
+      out->dz << d(1, 0), d(1, 1), d(3, 0), d(3, 1);
+      for (int j = 0; j < P; ++j) out->dp.col(index_of(parameters[j])) << d(1, 2 + j), d(3, 2 + j);
+    }
+    const std::array<Parameter, P>& parameters;
+  };
+  WalkSettings one = settings;
+  one.goal = {1, 0};
+  StrideDerivatives d;
+  AtVlo observer{&d, NextVlo{&d.stride}, parameters};
+  BasicWalker<Tangent> walker(one, energy, z, Tangent(parameters));
+  d.stride.status = walker.run(observer);
+  d.ok = d.stride.status == Status::ok;
+  return d;
+}
+
+} // namespace detail
+
 /// P(z) with dP/dz and dP/dp for `parameters` (only `settings`' goal is ignored).
 template <class Walkers = Rk4Walkers>
 StrideDerivatives stride_derivatives(const WalkSettings& settings, double energy, VloState z,
                                      ParameterSet parameters = {}, const DerivativeOptions& options = {},
                                      const Walkers& walkers = {}) {
+  if constexpr (std::is_same_v<Walkers, Rk4Walkers>) {
+    if (options.method == JacobianMethod::variational) {
+      if (parameters.none()) return detail::variational_stride<0>(settings, energy, z, {});
+      if (parameters.count() == 1) {
+        for (Parameter p : kParameters) {
+          if (parameters.test(index_of(p))) return detail::variational_stride<1>(settings, energy, z, {p});
+        }
+      }
+      StrideDerivatives d = detail::variational_stride<kParameterCount>(settings, energy, z, kParameters);
+      for (Parameter p : kParameters) {
+        if (!parameters.test(index_of(p))) d.dp.col(index_of(p)).setZero();
+      }
+      return d;
+    }
+  }
   StrideDerivatives d;
   d.stride = stride(settings, energy, z, walkers);
   if (d.stride.status != Status::ok) return d;
@@ -223,8 +278,10 @@ inline Eigenpairs eigenpairs(const Eigen::Matrix2d& j) {
 struct NewtonOptions {
   double tolerance = 1e-10; ///< on max(|P_y - y| [m], |P_vy - vy| [m/s])
   int max_iterations = 30;
-  double max_step = 0.05;        ///< bound on a step's largest component [m, m/s]
-  double difference_step = 1e-6; ///< h of the Jacobian [m, m/s]
+  double max_step = 0.05; ///< bound on a step's largest component [m, m/s]
+  /// How the Jacobian is computed (variational for RK4 walkers; differences otherwise).
+  JacobianMethod jacobian = JacobianMethod::variational;
+  double difference_step = 1e-6; ///< differences: h of the Jacobian [m, m/s]
 };
 
 /// A periodic gait, or the record of a search that did not find one.
@@ -254,24 +311,39 @@ inline double residual_of(const Stride& p, VloState z) {
 /// Newton's method on F(z) = P(z) - z from `start`, with steps bounded by `max_step` and
 /// halved until the residual falls (or a stride of the trial point succeeds at all): the map
 /// is only defined where a stride completes, so a full step can leave its domain. vy is free,
-/// so asymmetric gaits (vy* != 0) are found as well as symmetric ones.
+/// so asymmetric gaits (vy* != 0) are found as well as symmetric ones. With the variational
+/// Jacobian each stride tried brings its own Jacobian; with differences, each iteration costs
+/// four strides more.
 template <class Walkers = Rk4Walkers>
 FixedPoint refine_fixed_point(const WalkSettings& settings, double energy, VloState start,
                               const NewtonOptions& options = {}, const Walkers& walkers = {}) {
+  const bool variational =
+      std::is_same_v<Walkers, Rk4Walkers> && options.jacobian == JacobianMethod::variational;
+  // P at z, with its Jacobian where it comes with the stride.
+  const auto map = [&](VloState z) {
+    if (variational) return stride_derivatives(settings, energy, z, {}, {}, walkers);
+    StrideDerivatives d;
+    d.stride = stride(settings, energy, z, walkers);
+    return d;
+  };
   FixedPoint fp;
   fp.energy = energy;
   fp.alpha = settings.touchdown_angle;
   VloState z = start;
-  Stride p = stride(settings, energy, z, walkers);
-  fp.status = p.status;
-  if (p.status != Status::ok) return fp;
-  double residual = detail::residual_of(p, z);
+  StrideDerivatives at = map(z);
+  fp.status = at.stride.status;
+  if (at.stride.status != Status::ok) return fp;
+  double residual = detail::residual_of(at.stride, z);
   int iteration = 0;
   for (; residual >= options.tolerance && iteration < options.max_iterations; ++iteration) {
-    const StrideJacobian j = stride_jacobian(settings, energy, z, options.difference_step, walkers);
-    if (!j.ok) return fp;
-    const Eigen::Matrix2d a = j.matrix - Eigen::Matrix2d::Identity();
-    const Eigen::Vector2d f(p.next.y - z.y, p.next.vy - z.vy);
+    Eigen::Matrix2d jacobian = at.dz;
+    if (!variational) {
+      const StrideJacobian j = stride_jacobian(settings, energy, z, options.difference_step, walkers);
+      if (!j.ok) return fp;
+      jacobian = j.matrix;
+    }
+    const Eigen::Matrix2d a = jacobian - Eigen::Matrix2d::Identity();
+    const Eigen::Vector2d f(at.stride.next.y - z.y, at.stride.next.vy - z.vy);
     if (std::fabs(a.determinant()) < 1e-14) return fp; // an eigenvalue at 1: no isolated gait
     Eigen::Vector2d step = -a.partialPivLu().solve(f);
     const double largest = step.cwiseAbs().maxCoeff();
@@ -279,31 +351,36 @@ FixedPoint refine_fixed_point(const WalkSettings& settings, double energy, VloSt
     bool accepted = false;
     for (int halving = 0; halving < 12 && !accepted; ++halving, step *= 0.5) {
       const VloState trial{z.y + step(0), z.vy + step(1)};
-      const Stride q = stride(settings, energy, trial, walkers);
-      if (q.status != Status::ok) continue;
-      const double r = detail::residual_of(q, trial);
+      const StrideDerivatives q = map(trial);
+      if (q.stride.status != Status::ok) continue;
+      const double r = detail::residual_of(q.stride, trial);
       if (r < residual) {
         z = trial;
-        p = q;
+        at = q;
         residual = r;
         accepted = true;
       }
     }
     if (!accepted) break;
   }
+  const Stride& p = at.stride;
   fp.iterations = iteration;
   fp.residual = residual;
   fp.z = z;
   if (residual >= options.tolerance) return fp;
 
-  // The Jacobian the eigenvalues come from is Richardson-extrapolated from steps h and h/2,
-  // which cancels the central differences' h^2 error. It matters where the map curves sharply:
-  // at a gait whose VLO lies a fraction of a millimetre above the touchdown height, h = 1e-5
-  // and 1e-6 alone give eigenvalues 8e-4 apart, extrapolated 4e-7.
-  const StrideDerivatives d = stride_derivatives(
-      settings, energy, z, {}, {JacobianMethod::differences, options.difference_step}, walkers);
-  if (!d.ok) return fp;
-  fp.jacobian = d.dz;
+  // With differences, the Jacobian the eigenvalues come from is Richardson-extrapolated from
+  // steps h and h/2, which cancels the central differences' h^2 error. It matters where the map
+  // curves sharply: at a gait whose VLO lies a fraction of a millimetre above the touchdown
+  // height, h = 1e-5 and 1e-6 alone give eigenvalues 8e-4 apart, extrapolated 4e-7.
+  if (variational) {
+    fp.jacobian = at.dz;
+  } else {
+    const StrideDerivatives d = stride_derivatives(
+        settings, energy, z, {}, {JacobianMethod::differences, options.difference_step}, walkers);
+    if (!d.ok) return fp;
+    fp.jacobian = d.dz;
+  }
   fp.eig = eigenpairs(fp.jacobian);
   if (!fp.eig.ok) return fp;
   fp.converged = true;

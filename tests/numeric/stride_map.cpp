@@ -66,8 +66,9 @@ TEST_CASE("The eigenvalues do not move when the difference step changes tenfold"
   } gaits[] = {{807.0, 17, 0.968}, {800.0, 18, 0.96876}};
   for (const auto& g : gaits) {
     NewtonOptions coarse;
+    coarse.jacobian = JacobianMethod::differences;
     coarse.difference_step = 1e-5;
-    NewtonOptions fine;
+    NewtonOptions fine = coarse;
     fine.difference_step = 1e-6;
     const FixedPoint a = refine_fixed_point(map_at(g.alpha), g.energy, {g.y, 0.0}, coarse);
     const FixedPoint b = refine_fixed_point(map_at(g.alpha), g.energy, {g.y, 0.0}, fine);

@@ -1,6 +1,7 @@
 // The walker's phase machine: guards' signs on both sides of their events, resets, rule sets.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -88,35 +89,58 @@ TEST_CASE("A VLO below the touchdown height: the seed rules touch down at once a
     const double h = settings.model.leg_length * std::sin(settings.touchdown_angle);
     Walker walker(settings, 830.0, {h - 0.01, 0.0});
     Recorder r;
-    walker.run(r);
-    double first_touchdown = -1.0;
-    for (const auto& [e, i] : r.events) {
-      if (e.kind == EventKind::touchdown) {
-        first_touchdown = e.t;
-        break;
-      }
-    }
+    INFO("rules " << rules_name(rules));
+    REQUIRE(walker.run(r) == Status::ok); // the goal is one touchdown: it happened
+    const auto touchdown = std::find_if(r.events.begin(), r.events.end(),
+                                        [](const auto& e) { return e.first.kind == EventKind::touchdown; });
+    REQUIRE(touchdown != r.events.end());
     if (rules == Rules::seed) {
-      CHECK(first_touchdown == 0.0);
+      CHECK(touchdown->first.t == 0.0);
     } else {
-      CHECK(first_touchdown != 0.0); // it must rise above l0 sin(alpha) and fall through it first
+      // It must rise above l0 sin(alpha) and fall through it first.
+      CHECK(touchdown->first.t > 0.0);
+      const auto above = std::find_if(r.steps.begin(), r.steps.begin() + touchdown->second,
+                                      [&](const Sample& s) { return s.s.y > h; });
+      CHECK(above != r.steps.begin() + touchdown->second);
+      CHECK(touchdown->first.state.vy < 0.0);
     }
   }
 }
 
-TEST_CASE("At y0 = l0 sin(alpha) the touchdown guard is zero and being half-open does not fire at t = 0",
-          "[walker][guards]") {
+TEST_CASE("A start exactly on the touchdown level is the limit of starts above it", "[walker][guards]") {
+  // At y0 = l0 sin(alpha) the touchdown guard is zero. Its first derivative (vy = 0) is too, so
+  // its second, the vertical acceleration (k/m)(l0 - y0) - g, decides: at alpha_20 the stance
+  // leg is too little compressed to hold the mass, it sinks and touches down at t = 0 with a
+  // leg of exactly l0; at alpha_10 it is thrown up, and touches down only after it has risen
+  // and fallen through the level. A start 1e-9 m higher does the same either way.
   const Grid grid;
-  const int j = 20;
-  WalkSettings settings = example(grid.alpha.value(j));
-  settings.goal = {0, 1};
-  const double y0 = grid.y0(j, 0, settings.model.leg_length);
-  REQUIRE(y0 == settings.model.leg_length * std::sin(settings.touchdown_angle));
-  Walker walker(settings, 830.0, {y0, 0.0});
-  Recorder r;
-  walker.run(r);
-  for (const auto& [e, i] : r.events) {
-    if (e.kind == EventKind::touchdown) CHECK(e.t > 0.0);
+  for (const int j : {20, 10}) {
+    WalkSettings settings = example(grid.alpha.value(j));
+    settings.goal = {0, 1};
+    const ModelParameters& p = settings.model;
+    const double y0 = grid.y0(j, 0, p.leg_length);
+    REQUIRE(y0 == p.leg_length * std::sin(settings.touchdown_angle));
+    const double acceleration = p.stiffness / p.mass * (p.leg_length - y0) - p.gravity;
+    INFO("alpha_" << j << ": vertical acceleration at the start " << acceleration << " m/s^2");
+    REQUIRE(acceleration != 0.0);
+    double touchdown_time[2] = {-1.0, -1.0};
+    for (int above = 0; above < 2; ++above) {
+      Walker walker(settings, 830.0, {y0 + above * 1e-9, 0.0});
+      Recorder r;
+      REQUIRE(walker.run(r) == Status::ok); // its one touchdown happened
+      for (const auto& [e, i] : r.events) {
+        if (e.kind != EventKind::touchdown) continue;
+        touchdown_time[above] = e.t;
+        CHECK(std::hypot(e.toe - e.state.x, e.state.y) == Approx(p.leg_length).margin(1e-12));
+      }
+    }
+    if (acceleration < 0.0) {
+      CHECK(touchdown_time[0] == 0.0);
+      CHECK(touchdown_time[1] < 1e-3); // within the first step
+    } else {
+      CHECK(touchdown_time[0] > 0.1);
+      CHECK(touchdown_time[1] == Approx(touchdown_time[0]).margin(1e-6));
+    }
   }
 }
 
@@ -139,13 +163,32 @@ TEST_CASE("A stance leg that unloads is flight under the physical rules and the 
   const Grid grid;
   WalkSettings physical = example(grid.alpha.value(8));
   physical.goal = {2, 0};
-  const double y0 = grid.y0(8, 13, physical.model.leg_length);
+  const double l0 = physical.model.leg_length;
+  const double y0 = grid.y0(8, 13, l0);
   Walker a(physical, 800.0, {y0, 0.0});
-  CHECK(a.run() == Status::flight);
+  Recorder ra;
+  REQUIRE(a.run(ra) == Status::flight);
+  const State<>& end = ra.events.back().first.state;
+  CHECK(std::hypot(end.x - a.lead_toe(), end.y) == Approx(l0).margin(1e-12)); // unloaded right there
+  // The seed rules clip the force at zero instead: the same walker flies on, its stance leg
+  // longer than l0 (no force), past the moment the physical run ended.
   WalkSettings seed = physical;
   seed.rules = Rules::seed;
   Walker b(seed, 800.0, {y0, 0.0});
-  CHECK(b.run() != Status::flight);
+  struct Airborne {
+    double after = 0.0; ///< the physical run's end
+    double l0 = 1.0;
+    bool flew = false;
+    void on_step(const Walker& w) {
+      const bool single = w.phase() != Phase::double_support;
+      if (single && w.time() > after && std::hypot(w.state().x - w.lead_toe(), w.state().y) > l0 + 1e-6)
+        flew = true;
+    }
+  } airborne{a.time(), l0, false};
+  b.run(airborne);
+  CHECK(b.status() != Status::flight);
+  CHECK(b.time() > a.time());
+  CHECK(airborne.flew);
 }
 
 TEST_CASE("Step lengths are the distances between successive stance toes", "[walker]") {

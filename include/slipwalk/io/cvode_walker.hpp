@@ -3,7 +3,7 @@
 /// The walker integrated by SUNDIALS CVODE, for a cross-check of the RK4 walker: an independent
 /// adaptive integrator (variable-order Adams-Moulton with fixed-point iteration; the problem is
 /// not stiff) with its own root finding, under the same phase machine (PhaseMachine in
-/// walker.hpp), so the phases, guards, resets, failures and goal are the RK4 walker's own.
+/// phase_machine.hpp), so the phases, guards, resets, failures and goal are the RK4 walker's own.
 ///
 /// CVODE watches the active guards of the current phase as root functions, each reported only
 /// where it decreases through zero: the guards are positive before their events. A failure
@@ -21,7 +21,7 @@
 #include <cstdint>
 #include <memory>
 
-#include <slipwalk/walker.hpp>
+#include <slipwalk/phase_machine.hpp>
 
 namespace slipwalk {
 
@@ -58,11 +58,11 @@ class CvodeWalker : public PhaseMachine<CvodeWalker> {
     if (status_ != Status::running) return;
     if (!cvode_) restart(); // the first step of a run, begun here or by run()
     const Advance a = advance();
-    t_ = a.t;
-    s_ = a.state;
+    flow_.t = a.t;
+    flow_.s = a.state;
     switch (a.kind) {
     case Advance::Kind::step:
-      track_energy(evaluate(s_));
+      track_energy(evaluate(flow_.s));
       if (timed_out()) finish(Status::timeout, observer);
       break;
     case Advance::Kind::root:

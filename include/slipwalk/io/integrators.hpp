@@ -30,6 +30,12 @@ std::string validate(const Integrator& integrator);
 /// is RK4's step.
 std::string describe(const Integrator& integrator, double dt);
 
+/// "variational" or "differences" to JacobianMethod; throws Error naming the choices otherwise.
+JacobianMethod parse_jacobian(const std::string& name);
+
+/// "variational", or "differences, step <h>", for reports.
+std::string describe(const NewtonOptions& newton);
+
 /// run_scan (scan.hpp) with the walkers of `integrator`; throws Error if it is not valid.
 bool run_scan(const Integrator& integrator, const ScanSpec& spec, std::int64_t begin, std::int64_t end,
               ScanResults& results, const ScanOptions& options);

@@ -1,0 +1,318 @@
+#pragma once
+/// \file
+/// The walker's hybrid state and the one table of its guards: every transition and failure of
+/// the phase machine, with its function of the state, the phases it is active in, how it fires
+/// and what it leads to. The single walker, the lockstep lanes and the CVODE walker all read
+/// this table; its evaluation is templated on the number type (double, or a pack of lanes).
+///
+/// Each guard is a function of the state, positive before its event:
+///
+///   guard                  value               active in           leads to
+///   vlo                    x_lead - x          single before VLO   VLO: single after VLO
+///   touchdown              y - l0 sin(alpha)   single after VLO    touchdown: double support,
+///                                                                    the new toe at x + l0 cos(alpha)
+///   takeoff                l0 - l_trail        double support      take-off: single before VLO
+///   backward               vx                  every phase         status backward
+///   fell                   y                   every phase         status fell
+///   jumped                 l0 - y              every phase         status jumped
+///   vlo_in_double_support  x_lead - x          double support      status vlo_in_double_support
+///   flight                 l0 - l_lead         every phase,        status flight
+///                                              physical rules only
+///
+/// Within a phase, a failure fires where its guard is negative at a step's end; a transition
+/// fires where its guard is not positive at a step's end after having been positive at an
+/// earlier point of the phase (it is "armed"): the trigger is half-open, so a guard that is
+/// zero right after its own reset does not fire again. The step's first zero is then located
+/// (walker.hpp).
+///
+/// Where a phase begins (the start, and after each reset) each active guard is judged at once:
+///   - a failure guard that is negative ends the run;
+///   - a transition guard that is positive is armed; one that is negative waits to be armed,
+///     except the take-off, a level (a trailing leg already unloaded at touchdown leaves at
+///     once; only the seed rules' flights produce one), and the seed rules' touchdown, their
+///     level test y <= l0 sin(alpha), which fires at once where the VLO is not above it;
+///   - a guard that is exactly zero behaves as the limit from the side the state is moving to:
+///     its sign is that of its first non-zero time derivative (dg/dt, else d2g/dt2). Moving
+///     down, a transition fires at once and a failure ends the run; moving up, a transition is
+///     armed and a failure is clear. So a start exactly on the touchdown level with the mass
+///     sinking (or accelerating downward) touches down at t = 0 with the new leg at rest
+///     length, and one with the mass rising waits until it falls through the level: the same
+///     as a start 1e-9 m above it. A guard whose reset leaves it at zero by construction (the
+///     new leading leg at touchdown is exactly l0 long, so `flight`) is judged the same way,
+///     as zero, whatever rounding made of its value.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string_view>
+#include <utility>
+
+#include <slipwalk/detail/lanes.hpp>
+#include <slipwalk/model.hpp>
+#include <slipwalk/outcomes.hpp>
+
+namespace slipwalk {
+
+/// The guards, in the order in which a tie between two events at the same instant is broken.
+enum class Guard : std::int8_t {
+  vlo,
+  touchdown,
+  takeoff,
+  backward,
+  fell,
+  jumped,
+  vlo_in_double_support,
+  flight
+};
+
+inline constexpr int kGuardCount = 8;
+
+/// How a transition guard that is not positive where its phase begins behaves (file comment).
+enum class Entry : std::int8_t {
+  wait,       ///< waits to be armed
+  level,      ///< fires at once where negative
+  seed_level, ///< under the seed rules fires at once where not positive; else waits
+};
+
+/// One entry of the table.
+struct GuardRule {
+  Guard guard;
+  std::string_view name;
+  bool transition;                     ///< a transition (armed, then <= 0) or a failure (< 0)
+  std::array<bool, kPhases.size()> in; ///< active in each Phase
+  bool physical_only;                  ///< active under the physical rules only
+  Entry entry;                         ///< transitions: where the phase begins not positive
+  EventKind event;                     ///< transitions: the event; failures: end
+  Phase next;                          ///< transitions: the phase after the reset
+  Status status;                       ///< failures: the status the run ends with
+  std::optional<Guard> leaves_zero;    ///< transitions: a guard the reset sets to zero exactly
+};
+
+// One row a guard (two lines), its columns aligned: clang-format would put a field a line.
+// clang-format off
+inline constexpr std::array<GuardRule, kGuardCount> kGuardRules{{
+  // guard                         name                     transition  active in (before VLO, after, double)  physical only
+  //                               entry               event                 next                      status                        leaves zero
+  {Guard::vlo,                   "vlo",                   true,  {true,  false, false}, false,
+                                 Entry::wait,        EventKind::vlo,       Phase::single_after_vlo,  Status::running,              std::nullopt},
+  {Guard::touchdown,             "touchdown",             true,  {false, true,  false}, false,
+                                 Entry::seed_level,  EventKind::touchdown, Phase::double_support,    Status::running,              Guard::flight},
+  {Guard::takeoff,               "takeoff",               true,  {false, false, true},  false,
+                                 Entry::level,       EventKind::takeoff,   Phase::single_before_vlo, Status::running,              std::nullopt},
+  {Guard::backward,              "backward",              false, {true,  true,  true},  false,
+                                 Entry::wait,        EventKind::end,       Phase::single_after_vlo,  Status::backward,             std::nullopt},
+  {Guard::fell,                  "fell",                  false, {true,  true,  true},  false,
+                                 Entry::wait,        EventKind::end,       Phase::single_after_vlo,  Status::fell,                 std::nullopt},
+  {Guard::jumped,                "jumped",                false, {true,  true,  true},  false,
+                                 Entry::wait,        EventKind::end,       Phase::single_after_vlo,  Status::jumped,               std::nullopt},
+  {Guard::vlo_in_double_support, "vlo_in_double_support", false, {false, false, true},  false,
+                                 Entry::wait,        EventKind::end,       Phase::single_after_vlo,  Status::vlo_in_double_support, std::nullopt},
+  {Guard::flight,                "flight",                false, {true,  true,  true},  true,
+                                 Entry::wait,        EventKind::end,       Phase::single_after_vlo,  Status::flight,               std::nullopt},
+}};
+// clang-format on
+
+constexpr const GuardRule& rule_of(Guard g) { return kGuardRules[static_cast<std::size_t>(g)]; }
+
+constexpr bool active(const GuardRule& r, Phase p, Rules rules) {
+  return r.in[static_cast<std::size_t>(p)] && (!r.physical_only || rules == Rules::physical);
+}
+
+/// The part of a walker's hybrid state that changes only at events and that the flow between
+/// them reads. T and M: double and bool, or a pack of lanes and its mask.
+template <class T = double, class M = bool>
+struct Mode {
+  Contacts<T, M> contacts;
+  M before_vlo;       ///< in single support before the VLO
+  M after_vlo;        ///< in single support after it (the phase at a start)
+  T touchdown_height; ///< l0 sin(alpha) [m]
+  T energy;           ///< E0, of the run's start [J]
+  T last_vlo_time;    ///< [s]
+  ModelConstants<T> model;
+};
+
+/// The part that changes at every step.
+template <class T = double, class M = bool>
+struct Flow {
+  T t; ///< [s]
+  State<T> s;
+  State<T> f;         ///< the derivative at s with the mode's contacts: RK4's first stage
+  M armed;            ///< the phase's transition guard has been positive in this phase
+  T max_energy_error; ///< largest |E - E0| / E0 at step ends and events so far
+};
+
+namespace detail {
+
+/// Calls f(std::integral_constant<std::size_t, I>) for every entry I of the table, unrolled, so
+/// that each entry's properties are constants where f is compiled.
+template <class F>
+SLIPWALK_INLINE void for_each_guard(F&& f) {
+  [&]<std::size_t... I>(std::index_sequence<I...>) { (f(std::integral_constant<std::size_t, I>{}), ...); }
+  (std::make_index_sequence<kGuardCount>{});
+}
+
+/// Where the guard of table entry I is active, by phase (the rule set is the caller's to check).
+template <std::size_t I, class T, class M>
+SLIPWALK_INLINE M active_in(const Mode<T, M>& mode) {
+  constexpr const GuardRule& r = kGuardRules[I];
+  M m(false);
+  if constexpr (r.in[0]) m = m || mode.before_vlo;
+  if constexpr (r.in[1]) m = m || mode.after_vlo;
+  if constexpr (r.in[2]) m = m || mode.contacts.double_support;
+  return m;
+}
+
+} // namespace detail
+
+/// The value of guard g at state `s` with leg lengths `e`; positive before its event.
+template <class T, class M>
+SLIPWALK_INLINE T guard_value(Guard g, const State<T>& s, const Evaluation<T>& e, const Mode<T, M>& mode) {
+  switch (g) {
+  case Guard::vlo:
+  case Guard::vlo_in_double_support: return mode.contacts.lead_toe - s.x;
+  case Guard::touchdown: return s.y - mode.touchdown_height;
+  case Guard::takeoff: return mode.model.rest_length - e.trail_length;
+  case Guard::backward: return s.vx;
+  case Guard::fell: return s.y;
+  case Guard::jumped: return mode.model.rest_length - s.y;
+  case Guard::flight: return mode.model.rest_length - e.lead_length;
+  }
+  return T(1.0);
+}
+
+/// The first two time derivatives of guard g at `s` (scalar: for the judgement of a guard that
+/// is zero where a phase begins). The state's derivative is e.derivative; a leg's length has
+/// dl/dt = (d vx + y vy) / l and d2l/dt2 = (vx^2 + vy^2 + d ax + y ay - (dl/dt)^2) / l.
+/// `backward` has no second derivative here: vx and ax vanish together only at a VLO without
+/// horizontal speed, where the mass stays on the vertical line and vx stays zero.
+struct GuardRates {
+  double first;  ///< dg/dt
+  double second; ///< d2g/dt2
+};
+
+inline GuardRates guard_rates(Guard g, const State<>& s, const Evaluation<>& e, const Mode<>& mode) {
+  const State<>& f = e.derivative;
+  const auto leg = [&](double toe, double length) {
+    const double d = s.x - toe;
+    const double rate = (d * s.vx + s.y * s.vy) / length;
+    return GuardRates{-rate, -(s.vx * s.vx + s.vy * s.vy + d * f.vx + s.y * f.vy - rate * rate) / length};
+  };
+  switch (g) {
+  case Guard::vlo:
+  case Guard::vlo_in_double_support: return {-s.vx, -f.vx};
+  case Guard::touchdown:
+  case Guard::fell: return {s.vy, f.vy};
+  case Guard::takeoff: return leg(mode.contacts.trail_toe, e.trail_length);
+  case Guard::backward: return {f.vx, 0.0};
+  case Guard::jumped: return {-s.vy, -f.vy};
+  case Guard::flight: return leg(mode.contacts.lead_toe, e.lead_length);
+  }
+  return {0.0, 0.0};
+}
+
+/// The gradient of a guard: its partial derivatives with respect to the state, the toes and the
+/// two parameters the guards read besides the state (the variational walker's saltation).
+struct GuardGradient {
+  State<> state;                ///< d g / d (x, y, vx, vy)
+  double lead_toe = 0.0;        ///< d g / d x_lead
+  double trail_toe = 0.0;       ///< d g / d x_trail
+  double rest_length = 0.0;     ///< d g / d l0
+  double touchdown_angle = 0.0; ///< d g / d alpha
+};
+
+/// Precondition for takeoff and flight: the leg's length e.*_length is positive.
+inline GuardGradient guard_gradient(Guard g, const State<>& s, const Evaluation<>& e, const Mode<>& mode,
+                                    double touchdown_angle) {
+  GuardGradient d{{0.0, 0.0, 0.0, 0.0}};
+  const auto leg = [&](double toe, double length, double& d_toe) {
+    const double dx = (s.x - toe) / length;
+    d.state = {-dx, -s.y / length, 0.0, 0.0};
+    d_toe = dx;
+    d.rest_length = 1.0;
+  };
+  switch (g) {
+  case Guard::vlo:
+  case Guard::vlo_in_double_support:
+    d.state.x = -1.0;
+    d.lead_toe = 1.0;
+    break;
+  case Guard::touchdown:
+    d.state.y = 1.0;
+    d.rest_length = -std::sin(touchdown_angle);
+    d.touchdown_angle = -mode.model.rest_length * std::cos(touchdown_angle);
+    break;
+  case Guard::takeoff: leg(mode.contacts.trail_toe, e.trail_length, d.trail_toe); break;
+  case Guard::backward: d.state.vx = 1.0; break;
+  case Guard::fell: d.state.y = 1.0; break;
+  case Guard::jumped:
+    d.state.y = -1.0;
+    d.rest_length = 1.0;
+    break;
+  case Guard::flight: leg(mode.contacts.lead_toe, e.lead_length, d.lead_toe); break;
+  }
+  return d;
+}
+
+/// The side a guard that is exactly zero moves to: -1 down (its event), +1 up, 0 neither.
+inline int zero_guard_direction(const GuardRates& r) {
+  const double leading = r.first != 0.0 ? r.first : r.second;
+  return (leading > 0.0) - (leading < 0.0);
+}
+
+/// The guards at the end of a step of the flow, for one walker or every lane.
+template <class M>
+struct StepCheck {
+  std::array<M, kGuardCount> fired; ///< by Guard value
+  M any;                            ///< some guard fired
+  M armed;                          ///< the flow's `armed` after the step, if it is accepted
+  M timeout;                        ///< no VLO for longer than the max stride time
+};
+
+/// Checks the guards active in `mode` (under `rules`) at the end `end` of a step of length `dt`
+/// [s] from `flow`, whose evaluation is `e`.
+template <class T, class M>
+SLIPWALK_INLINE StepCheck<M> check_step_end(const Flow<T, M>& flow, const Mode<T, M>& mode,
+                                            const State<T>& end, const Evaluation<T>& e, Rules rules,
+                                            double dt, double max_stride_time) {
+  StepCheck<M> c{{}, M(false), flow.armed, M(false)};
+  detail::for_each_guard([&](auto index) {
+    constexpr std::size_t i = decltype(index)::value;
+    constexpr const GuardRule& r = kGuardRules[i];
+    M fired(false);
+    if (!r.physical_only || rules == Rules::physical) {
+      const M in = detail::active_in<i>(mode);
+      const T value = guard_value(r.guard, end, e, mode);
+      if constexpr (r.transition) {
+        fired = in && flow.armed && value <= 0.0;
+        c.armed = c.armed || (in && value > 0.0);
+      } else {
+        fired = in && value < 0.0;
+      }
+    }
+    c.fired[i] = fired;
+    c.any = c.any || fired;
+  });
+  c.timeout = (flow.t + dt) - mode.last_vlo_time > max_stride_time;
+  return c;
+}
+
+/// Accepts the step to `end` (evaluation `e`, length `dt` [s]) where `accept`, with `armed` its
+/// arming (StepCheck::armed): the flow moves there and the energy error is tracked.
+template <class T, class M>
+SLIPWALK_INLINE void accept_step(Flow<T, M>& flow, const Mode<T, M>& mode, const State<T>& end,
+                                 const Evaluation<T>& e, const M& accept, const M& armed, double dt) {
+  using detail::select;
+  using std::abs;
+  const T energy = total_energy(end, e, mode.contacts.double_support, mode.model);
+  const T error = abs(energy - mode.energy) / abs(mode.energy);
+  flow.max_energy_error = select(accept && error > flow.max_energy_error, error, flow.max_energy_error);
+  flow.armed = (accept && armed) || (!accept && flow.armed);
+  flow.t = select(accept, flow.t + dt, flow.t);
+  flow.s = {select(accept, end.x, flow.s.x), select(accept, end.y, flow.s.y),
+            select(accept, end.vx, flow.s.vx), select(accept, end.vy, flow.s.vy)};
+  const State<T>& f = e.derivative;
+  flow.f = {select(accept, f.x, flow.f.x), select(accept, f.y, flow.f.y), select(accept, f.vx, flow.f.vx),
+            select(accept, f.vy, flow.f.vy)};
+}
+
+} // namespace slipwalk

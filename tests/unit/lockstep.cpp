@@ -1,0 +1,102 @@
+// The lockstep batch on its own: walkers that enter their lanes in different phases and with
+// different models end exactly as they do alone, at one lane and at the build's lane count.
+#include <catch2/catch.hpp>
+
+#include <cstring>
+#include <optional>
+#include <set>
+#include <vector>
+
+#include <slipwalk/grid.hpp>
+#include <slipwalk/lockstep.hpp>
+
+using namespace slipwalk;
+
+namespace {
+
+struct Vlos {
+  std::vector<Event> events;
+  void on_event(const Walker&, const Event& e) { events.push_back(e); }
+};
+
+struct Job {
+  Walker walker;
+  Vlos observer;
+  int index;
+};
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+bool same_state(const State<>& a, const State<>& b) {
+  return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.vx, b.vx) && same_bits(a.vy, b.vy);
+}
+
+/// Nine walkers near the stable gait at E = 807 J, alpha_17 of the seed grid, each with its own
+/// stiffness and energy, advanced alone by 35 i RK4 steps: the lanes receive them in single
+/// support before and after the VLO and in double support.
+std::vector<Job> walkers_in_every_phase(std::set<Phase>& phases) {
+  const Grid grid;
+  std::vector<Job> jobs;
+  for (int i = 0; i < 9; ++i) {
+    WalkSettings s;
+    s.model.stiffness = 13600.0 + 100.0 * i;
+    s.touchdown_angle = grid.alpha.value(17);
+    s.dt = 1e-3;
+    s.goal = {0, 6};
+    jobs.push_back({Walker(s, 807.0 + 0.25 * i, {0.968, 0.0}), {}, i});
+    Job& job = jobs.back();
+    for (int k = 0; k < 35 * i && job.walker.status() == Status::running; ++k) job.walker.step(job.observer);
+    phases.insert(job.walker.phase());
+  }
+  return jobs;
+}
+
+template <int L>
+void check_lockstep_matches_single_runs() {
+  std::set<Phase> phases;
+  std::vector<Job> batch = walkers_in_every_phase(phases);
+  REQUIRE(phases.size() == kPhases.size());
+  std::vector<Job> alone = batch;
+  for (Job& job : alone) job.walker.run(job.observer);
+
+  std::size_t next = 0;
+  std::vector<std::optional<Job>> done(batch.size());
+  Lockstep<L, Job>::run(
+      [&](std::optional<Job>& job) {
+        if (next == batch.size()) return false;
+        job.emplace(batch[next++]);
+        return true;
+      },
+      [&](Job& job) { done[job.index] = job; });
+  int ok = 0;
+  for (std::size_t i = 0; i < alone.size(); ++i) {
+    INFO("walker " << i << ", " << L << " lanes");
+    REQUIRE(done[i]);
+    const Walker& a = alone[i].walker;
+    const Walker& b = done[i]->walker;
+    CHECK(a.status() == b.status());
+    CHECK(same_bits(a.time(), b.time()));
+    CHECK(same_state(a.state(), b.state()));
+    CHECK(a.steps() == b.steps());
+    CHECK(a.strides() == b.strides());
+    CHECK(same_bits(a.max_energy_error(), b.max_energy_error()));
+    CHECK(a.integration_steps() == b.integration_steps());
+    const std::vector<Event>& ea = alone[i].observer.events;
+    const std::vector<Event>& eb = done[i]->observer.events;
+    REQUIRE(ea.size() == eb.size());
+    for (std::size_t k = 0; k < ea.size(); ++k) {
+      CHECK(ea[k].kind == eb[k].kind);
+      CHECK(same_bits(ea[k].t, eb[k].t));
+      CHECK(same_state(ea[k].state, eb[k].state));
+    }
+    ok += a.status() == Status::ok;
+  }
+  CHECK(ok == 9); // each walked its six steps
+}
+
+} // namespace
+
+TEST_CASE("Walkers entering the lanes in every phase, each with its own model, end as alone", "[lockstep]") {
+  check_lockstep_matches_single_runs<1>();
+  check_lockstep_matches_single_runs<kLanes>();
+}
