@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
   bool overwrite = false;
   bool json = false;
   int threads = 0;
-  double map_dt = 1e-4;
+  double map_dt = kDefaultMapDt;
   WalkSettings point;
   double energy = 0.0;
   NewtonOptions newton;

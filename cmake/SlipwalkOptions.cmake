@@ -3,11 +3,10 @@
 option(SLIPWALK_WERROR "Treat warnings on slipwalk's own targets as errors" ON)
 option(SLIPWALK_NATIVE "Compile for this machine's CPU (-march=native)" ON)
 
-# Flags for every slipwalk target. -ffp-contract=off keeps a*b+c two roundings everywhere: GCC
-# would otherwise fuse some of them into FMAs and not others, and the scalar walker and the
-# lockstep batch of the scan must round alike to give bit-identical results.
+# Flags for every slipwalk target. (-ffp-contract=off, which bit-identity needs, comes with
+# slipwalk::core, so that consumers of the package have it too.)
 function(slipwalk_target_flags target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -ffp-contract=off)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
   if(SLIPWALK_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

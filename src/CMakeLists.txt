@@ -4,7 +4,7 @@
 set(revision_header ${CMAKE_CURRENT_BINARY_DIR}/generated/slipwalk_revision.hpp)
 add_custom_target(slipwalk_revision
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${revision_header}
-          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/GitRevision.cmake
+          -P ${PROJECT_SOURCE_DIR}/cmake/GitRevision.cmake
   BYPRODUCTS ${revision_header}
   COMMENT "Recording the git revision")
 
@@ -14,11 +14,13 @@ if(SLIPWALK_WITH_CVODE)
   add_library(slipwalk_cvode STATIC cvode_walker.cpp step_size_study.cpp)
   target_link_libraries(slipwalk_cvode PUBLIC slipwalk::core
                                        PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunnonlinsolfixedpoint)
+  set_target_properties(slipwalk_cvode PROPERTIES EXPORT_NAME cvode)
   slipwalk_target_flags(slipwalk_cvode)
 endif()
 
 add_library(slipwalk_io STATIC
   config.cpp
+  dataset.cpp
   file_header.cpp
   fixed_points_file.cpp
   h5.cpp
@@ -32,11 +34,13 @@ add_library(slipwalk_io STATIC
 add_dependencies(slipwalk_io slipwalk_revision)
 # Its public headers are include/slipwalk/io/ and name no HDF5 type; h5.hpp and
 # file_header.hpp stay private here.
-target_include_directories(slipwalk_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS}
-                                               ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_compile_definitions(slipwalk_io PRIVATE ${HDF5_DEFINITIONS})
-target_link_libraries(slipwalk_io PUBLIC slipwalk::core PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES}
-                                                          tomlplusplus::tomlplusplus)
+target_include_directories(slipwalk_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# OpenMP by name: its scans are compiled here, and an installed slipwalk::core has OpenMP only
+# where the consumer asks for it.
+target_link_libraries(slipwalk_io PUBLIC slipwalk::core PRIVATE HDF5::HDF5 hdf5::hdf5_hl tomlplusplus::tomlplusplus
+                                                          OpenMP::OpenMP_CXX)
+set_target_properties(slipwalk_io PROPERTIES EXPORT_NAME io)
+add_library(slipwalk::io ALIAS slipwalk_io)
 target_compile_definitions(slipwalk_io PRIVATE SLIPWALK_WITH_CVODE=$<BOOL:${SLIPWALK_WITH_CVODE}>)
 slipwalk_target_flags(slipwalk_io)
 if(SLIPWALK_WITH_CVODE)
@@ -45,10 +49,11 @@ endif()
 
 # The apps' shared command-line pieces (cli.hpp, CLI11) and the HDF5 layer for the tests that
 # inspect files directly: both private to this tree.
-add_library(slipwalk_cli INTERFACE)
-target_include_directories(slipwalk_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(slipwalk_cli INTERFACE slipwalk_io CLI11::CLI11)
+if(SLIPWALK_BUILD_APPS)
+  add_library(slipwalk_cli INTERFACE)
+  target_include_directories(slipwalk_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(slipwalk_cli INTERFACE slipwalk_io CLI11::CLI11)
+endif()
 add_library(slipwalk_h5 INTERFACE)
-target_include_directories(slipwalk_h5 INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(slipwalk_h5 INTERFACE ${HDF5_DEFINITIONS})
-target_link_libraries(slipwalk_h5 INTERFACE slipwalk_io ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES})
+target_include_directories(slipwalk_h5 INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(slipwalk_h5 INTERFACE slipwalk_io HDF5::HDF5 hdf5::hdf5_hl)

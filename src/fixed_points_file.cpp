@@ -2,10 +2,6 @@
 
 #include <complex>
 #include <cstdio>
-#include <numeric>
-
-#include "file_header.hpp"
-#include "h5.hpp"
 
 namespace slipwalk {
 namespace {
@@ -18,95 +14,31 @@ std::string format(const char* pattern, auto... values) {
 
 std::string complex_text(std::complex<double> z) { return format("%9.6f%+9.6fi", z.real(), z.imag()); }
 
-template <class T, class F>
-std::vector<T> each(const std::vector<FixedPoint>& gaits, F f) {
-  std::vector<T> v;
-  for (const FixedPoint& g : gaits) v.push_back(static_cast<T>(f(g)));
-  return v;
-}
-
 } // namespace
+
+Dataset fixed_points_dataset(const FixedPointsReport& r, const Provenance& provenance) {
+  Dataset d;
+  d.add_attributes(header_attributes("fixed_points", kFixedPointsSchemaVersion,
+                                     "fixed points of the stride map of the spring-mass walker", provenance));
+  d.add_attributes({{"mode", r.mode}, {"source", r.source}, {"rules", std::string(rules_name(r.rules))}});
+  d.add_attributes(integrator_attributes(r.integrator));
+  d.add_attributes(model_attributes(r.model));
+  d.add_attributes({{"map_dt", r.map_dt},
+                    {"difference_step", r.newton.difference_step},
+                    {"newton_tolerance", r.newton.tolerance},
+                    {"wall_seconds", r.wall_seconds}});
+  d.add_dimension("fixed_point", index_values(r.gaits.size()), "", "fixed point number");
+  d.add_dimension("eig", index_values(2), "", "eigenvalue number, largest modulus first");
+  d.add_dimension("candidate", index_values(r.candidates.size()), "",
+                  "grid configuration meeting the seed's criterion");
+  add_fields(d, "fixed_point", kFixedPointFields, std::span<const FixedPoint>(r.gaits));
+  add_fields(d, "candidate", kCandidateFields, std::span<const Candidate>(r.candidates));
+  return d;
+}
 
 void write_fixed_points_file(const std::string& path, const FixedPointsReport& r,
                              const Provenance& provenance) {
-  h5::Writer file(path);
-  const hid_t root = file.root();
-  write_header(root, "fixed_points", kFixedPointsSchemaVersion,
-               "fixed points of the stride map of the spring-mass walker", provenance);
-  h5::write_attribute(root, "mode", r.mode);
-  h5::write_attribute(root, "source", r.source);
-  h5::write_attribute(root, "rules", std::string(rules_name(r.rules)));
-  write_integrator(root, r.integrator);
-  write_model(root, r.model);
-  h5::write_attribute(root, "map_dt", r.map_dt);
-  h5::write_attribute(root, "difference_step", r.newton.difference_step);
-  h5::write_attribute(root, "newton_tolerance", r.newton.tolerance);
-  h5::write_attribute(root, "wall_seconds", r.wall_seconds);
-
-  const auto index = [](std::size_t n) {
-    std::vector<std::int32_t> v(n);
-    std::iota(v.begin(), v.end(), 0);
-    return v;
-  };
-  const std::vector<FixedPoint>& g = r.gaits;
-  file.dimension<std::int32_t>("fixed_point", index(g.size()), "", "fixed point number");
-  file.dimension<std::int32_t>("eig", index(2), "", "eigenvalue number, largest modulus first");
-  file.dimension<std::int32_t>("candidate", index(r.candidates.size()), "",
-                               "grid configuration meeting the seed's criterion");
-  const std::vector<std::string> fp{"fixed_point"};
-  file.variable<double>("energy", fp, each<double>(g, [](auto& x) { return x.energy; }), "total energy", "J");
-  file.variable<double>("alpha", fp, each<double>(g, [](auto& x) { return x.alpha; }), "touchdown angle",
-                        "rad");
-  file.variable<double>("y", fp, each<double>(g, [](auto& x) { return x.z.y; }), "height at the VLO", "m");
-  file.variable<double>("vy", fp, each<double>(g, [](auto& x) { return x.z.vy; }),
-                        "vertical velocity at the VLO", "m s-1");
-  file.variable<double>("vx", fp, each<double>(g, [](auto& x) { return x.vx; }),
-                        "horizontal velocity at the VLO", "m s-1");
-  h5::Id stable =
-      file.variable<std::int8_t>("stable", fp, each<std::int8_t>(g, [](auto& x) { return x.stable; }),
-                                 "both eigenvalues inside the unit circle");
-  const std::int8_t flags[] = {0, 1};
-  h5::write_attribute(stable.get(), "flag_values", std::span<const std::int8_t>(flags));
-  h5::write_attribute(stable.get(), "flag_meanings", std::string("unstable stable"));
-  file.variable<double>("max_modulus", fp, each<double>(g, [](auto& x) { return x.eig.max_modulus; }),
-                        "largest eigenvalue modulus of the one-stride map", "1");
-  file.variable<double>("step_length", fp, each<double>(g, [](auto& x) { return x.step_length; }),
-                        "step length", "m");
-  file.variable<double>("step_time", fp, each<double>(g, [](auto& x) { return x.step_time; }),
-                        "time from VLO to VLO", "s");
-  file.variable<double>("speed", fp, each<double>(g, [](auto& x) { return x.speed; }),
-                        "mean forward speed, step length over step time", "m s-1");
-  file.variable<std::int32_t>("newton_iterations", fp,
-                              each<std::int32_t>(g, [](auto& x) { return x.iterations; }),
-                              "Newton iterations");
-  file.variable<double>("residual", fp, each<double>(g, [](auto& x) { return x.residual; }),
-                        "max |P(z*) - z*| over (y [m], vy [m/s])");
-  std::vector<double> re;
-  std::vector<double> im;
-  for (const FixedPoint& x : g) {
-    for (const auto& v : x.eig.values) {
-      re.push_back(v.real());
-      im.push_back(v.imag());
-    }
-  }
-  file.variable<double>("eig_re", {"fixed_point", "eig"}, re, "eigenvalue of dP/dz, real part", "1");
-  file.variable<double>("eig_im", {"fixed_point", "eig"}, im, "eigenvalue of dP/dz, imaginary part", "1");
-
-  const std::vector<std::string> cd{"candidate"};
-  std::vector<double> ce, ca, cy;
-  std::vector<std::int32_t> cg;
-  for (const Candidate& c : r.candidates) {
-    ce.push_back(c.energy);
-    ca.push_back(c.alpha);
-    cy.push_back(c.y0);
-    cg.push_back(c.gait);
-  }
-  file.variable<double>("candidate_energy", cd, ce, "energy of the configuration", "J");
-  file.variable<double>("candidate_alpha", cd, ca, "touchdown angle of the configuration", "rad");
-  file.variable<double>("candidate_y0", cd, cy, "initial height of the configuration", "m");
-  file.variable<std::int32_t>("candidate_fixed_point", cd, cg,
-                              "fixed point Newton reached from the configuration (-1: none)");
-  file.close();
+  write_dataset(path, fixed_points_dataset(r, provenance));
 }
 
 std::string fixed_points_table(const FixedPointsReport& r) {

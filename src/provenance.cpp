@@ -2,6 +2,8 @@
 
 #include <ctime>
 
+#include <slipwalk/version.hpp>
+
 #include "slipwalk_revision.hpp"
 
 namespace slipwalk {
@@ -20,7 +22,7 @@ std::string shell_quoted(const std::string& word) {
 } // namespace
 
 Provenance make_provenance(const std::string& program, int argc, char** argv) {
-  Provenance p{program, kSlipwalkVersion, kSlipwalkGitRevision, {}, {}};
+  Provenance p{program, SLIPWALK_VERSION_STRING, kSlipwalkGitRevision, {}, {}};
   for (int i = 0; i < argc; ++i) {
     if (i > 0) p.command_line += ' ';
     p.command_line += shell_quoted(argv[i]);

@@ -46,7 +46,6 @@ endif()
 
 # The plotting script, run headless by Python's unittest on files the apps make; a ctest test
 # per test class of tests/plots/test_plots.py.
-set(SLIPWALK_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with matplotlib, h5py, numpy and xarray")
 foreach(group ScanPlots StatusPlots WalkPlots FixedPointPlots BadInput)
   add_test(NAME "plots: ${group}" COMMAND ${SLIPWALK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plots/test_plots.py -v ${group})
   set_tests_properties("plots: ${group}" PROPERTIES ENVIRONMENT

@@ -2,12 +2,18 @@
 /// \file
 /// The walk file (`walk.h5`): one walk's trajectory and events with provenance, in one HDF5
 /// file that h5py and xarray (netCDF-4) read with named dimensions. See README.md for its
-/// layout.
+/// layout. Its variables are the fields below, on the dimensions `sample` and `event` (and
+/// `leg`: 1, the stance leg of the start, and 2); walk_dataset gives the whole file's content,
+/// which write_walk_file writes and the Python module's `walk` returns.
+#include <array>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include <slipwalk/trajectory.hpp>
 
+#include <slipwalk/io/dataset.hpp>
 #include <slipwalk/io/provenance.hpp>
 
 namespace slipwalk {
@@ -15,7 +21,70 @@ namespace slipwalk {
 /// The layout version this build writes (root attribute `slipwalk_schema`).
 inline constexpr std::int64_t kWalkSchemaVersion = 1;
 
-/// Writes the walk `result` of `spec` to `path` (a temporary name: see PendingOutput).
+/// The variables on `sample`: the trajectory, one sample after every `every`-th RK4 step, after
+/// every step that ends at an event, and at the start.
+inline constexpr std::array<Field<TrajectorySample>, 12> kTrajectoryFields{{
+    {"t", "s", "time", FieldType::float64, [](const TrajectorySample& s, int) { return s.t; }},
+    {"x", "m", "horizontal position of the mass", FieldType::float64,
+     [](const TrajectorySample& s, int) { return s.state.x; }},
+    {"y", "m", "height of the mass", FieldType::float64,
+     [](const TrajectorySample& s, int) { return s.state.y; }},
+    {"vx", "m s-1", "horizontal velocity", FieldType::float64,
+     [](const TrajectorySample& s, int) { return s.state.vx; }},
+    {"vy", "m s-1", "vertical velocity", FieldType::float64,
+     [](const TrajectorySample& s, int) { return s.state.vy; }},
+    {"phase", "", "phase of the walker after the step", FieldType::int8,
+     [](const TrajectorySample& s, int) { return double(s.phase); }, nullptr,
+     [] { return flag_set(kPhases, phase_name); }},
+    {"toe", "m", "toe position of each leg (NaN while it swings)", FieldType::float64,
+     [](const TrajectorySample& s, int leg) { return s.toe[leg]; }, "leg"},
+    {"grf_vertical", "N", "vertical ground reaction force through each leg", FieldType::float64,
+     [](const TrajectorySample& s, int leg) { return s.force[leg].vertical; }, "leg"},
+    {"grf_horizontal", "N", "horizontal ground reaction force through each leg (negative: braking)",
+     FieldType::float64, [](const TrajectorySample& s, int leg) { return s.force[leg].horizontal; }, "leg"},
+    {"kinetic_energy", "J", "kinetic energy of the mass", FieldType::float64,
+     [](const TrajectorySample& s, int) { return s.energy.kinetic; }},
+    {"potential_energy", "J", "gravitational potential energy m g y", FieldType::float64,
+     [](const TrajectorySample& s, int) { return s.energy.gravitational; }},
+    {"spring_energy", "J", "energy stored in the springs of the legs in contact", FieldType::float64,
+     [](const TrajectorySample& s, int) { return s.energy.spring; }},
+}};
+
+/// The variables on `event`: every event of the walk, the start first and the end last.
+inline constexpr std::array<Field<TrajectoryEvent>, 11> kEventFields{{
+    {"event_time", "s", "time of the event", FieldType::float64,
+     [](const TrajectoryEvent& e, int) { return e.event.t; }},
+    {"event_kind", "", "kind of the event", FieldType::int8,
+     [](const TrajectoryEvent& e, int) { return double(e.event.kind); }, nullptr,
+     [] { return flag_set(kEventKinds, event_kind_name); }},
+    {"event_x", "m", "horizontal position at the event, after its reset", FieldType::float64,
+     [](const TrajectoryEvent& e, int) { return e.event.state.x; }},
+    {"event_y", "m", "height at the event", FieldType::float64,
+     [](const TrajectoryEvent& e, int) { return e.event.state.y; }},
+    {"event_vx", "m s-1", "horizontal velocity at the event", FieldType::float64,
+     [](const TrajectoryEvent& e, int) { return e.event.state.vx; }},
+    {"event_vy", "m s-1", "vertical velocity at the event", FieldType::float64,
+     [](const TrajectoryEvent& e, int) { return e.event.state.vy; }},
+    {"event_toe", "m", "touchdown: the new toe; take-off: the toe leaving; otherwise the stance toe",
+     FieldType::float64, [](const TrajectoryEvent& e, int) { return e.event.toe; }},
+    {"event_leg", "", "leg (1 or 2) of event_toe", FieldType::int8,
+     [](const TrajectoryEvent& e, int) { return double(e.leg); }},
+    {"event_count", "", "vlo: stride number; touchdown: step number; otherwise 0", FieldType::int32,
+     [](const TrajectoryEvent& e, int) { return double(e.event.count); }},
+    {"event_step_length", "m", "vlo: stance toe minus the previous VLO's (NaN for other events)",
+     FieldType::float64,
+     [](const TrajectoryEvent& e, int) {
+       return e.event.kind == EventKind::vlo ? e.event.step_length : std::numeric_limits<double>::quiet_NaN();
+     }},
+    {"event_energy_error", "1", "(E - E0) / E0 at the event", FieldType::float64,
+     [](const TrajectoryEvent& e, int) { return e.energy_error; }},
+}};
+
+/// The walk file's whole content for the walk `result` of `spec`: the root attributes (the
+/// header with `provenance`, the settings and the outcome), the dimensions and the variables.
+Dataset walk_dataset(const WalkSpec& spec, const WalkResult& result, const Provenance& provenance);
+
+/// Writes walk_dataset(spec, result, provenance) to `path` (a temporary name: see PendingOutput).
 void write_walk_file(const std::string& path, const WalkSpec& spec, const WalkResult& result,
                      const Provenance& provenance);
 

@@ -1,0 +1,15 @@
+# The Python module `slipwalk` (pybind11) over the same core and I/O library as the apps, built
+# with their flags (NO_EXTRAS: no link-time optimisation, which would compile the core apart
+# from them), and its pytest suite.
+pybind11_add_module(slipwalk_python MODULE NO_EXTRAS module.cpp xarray.cpp)
+set_target_properties(slipwalk_python PROPERTIES OUTPUT_NAME slipwalk LIBRARY_OUTPUT_DIRECTORY
+                                                                      ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(slipwalk_python PRIVATE slipwalk_io)
+slipwalk_target_flags(slipwalk_python)
+
+# Where `cmake --install` puts it, relative to the prefix: Debian's /usr/bin/python3 imports
+# from /usr/local/lib/python3.X/dist-packages, so with the default prefix it needs no
+# PYTHONPATH (README, "Python").
+set(SLIPWALK_PYTHON_INSTALL_DIR lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages
+    CACHE STRING "Where the Python module is installed, relative to the prefix")
+install(TARGETS slipwalk_python LIBRARY DESTINATION ${SLIPWALK_PYTHON_INSTALL_DIR})
