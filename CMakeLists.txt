@@ -30,6 +30,10 @@ if(SLIPWALK_BUILD_TESTS AND NOT SLIPWALK_BUILD_APPS)
   message(FATAL_ERROR "SLIPWALK_BUILD_TESTS needs SLIPWALK_BUILD_APPS")
 endif()
 
+if(SLIPWALK_BUILD_TESTS)
+  enable_testing()
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # OpenMP gives the scan and the fixed-point searches their threads; the core compiles without
 # it (one thread), so only the apps and the Python module require it.
@@ -108,7 +112,6 @@ if(SLIPWALK_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
 if(SLIPWALK_BUILD_TESTS)
-  enable_testing()
   find_package(Catch2 2 REQUIRED CONFIG)
   add_subdirectory(tests)
 endif()

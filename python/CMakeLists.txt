@@ -13,3 +13,23 @@ slipwalk_target_flags(slipwalk_python)
 set(SLIPWALK_PYTHON_INSTALL_DIR lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages
     CACHE STRING "Where the Python module is installed, relative to the prefix")
 install(TARGETS slipwalk_python LIBRARY DESTINATION ${SLIPWALK_PYTHON_INSTALL_DIR})
+
+# The pytest suite (python/tests/), a ctest test per file, against the apps of this build; and
+# the examples, run as a user runs them.
+if(SLIPWALK_BUILD_TESTS)
+  set(environment "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "SLIPWALK_SCAN_GRID=$<TARGET_FILE:scan_grid>"
+                  "SLIPWALK_FIND_FIXED_POINTS=$<TARGET_FILE:find_fixed_points>" "SLIPWALK_WALK=$<TARGET_FILE:walk>"
+                  "MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/matplotlib")
+  foreach(suite model walk stride_map fixed_points scan examples)
+    add_test(NAME "python: ${suite}"
+             COMMAND ${SLIPWALK_PYTHON} -m pytest -p no:cacheprovider -q ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${suite}.py)
+    set_tests_properties("python: ${suite}" PROPERTIES ENVIRONMENT "${environment}")
+  endforeach()
+endif()
+
+# Not installed: the C++ timings python/benchmark.py compares the module's calls with.
+pybind11_add_module(slipwalk_timing MODULE NO_EXTRAS timing.cpp)
+set_target_properties(slipwalk_timing PROPERTIES OUTPUT_NAME _slipwalk_timing LIBRARY_OUTPUT_DIRECTORY
+                                                                               ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(slipwalk_timing PRIVATE slipwalk::core)
+slipwalk_target_flags(slipwalk_timing)

@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -20,6 +21,7 @@
 #endif
 
 #include <slipwalk/fixed_points.hpp>
+#include <slipwalk/parameters.hpp>
 #include <slipwalk/scan.hpp>
 #include <slipwalk/stride_map.hpp>
 #include <slipwalk/trajectory.hpp>
@@ -100,28 +102,58 @@ py::object walk(double energy, double alpha, double y0, double vy0, int steps, d
   return python::to_xarray(walk_dataset(spec, result, provenance("slipwalk.walk")));
 }
 
-/// P(z) and, when asked for, dP/dz.
+/// P(z) and, when asked for, its derivatives.
 struct StrideResult {
   Stride stride;
-  std::optional<Eigen::Matrix2d> jacobian;
+  std::optional<Eigen::Matrix2d> jacobian;                           ///< dP/dz
+  std::vector<std::pair<std::string, Eigen::Vector2d>> by_parameter; ///< dP/dp by name
 };
+
+ParameterSet parameter_set(const std::vector<std::string>& names) {
+  ParameterSet set;
+  for (const std::string& name : names) {
+    const std::optional<Parameter> p = parse_parameter(name);
+    if (!p) {
+      std::string choices;
+      for (Parameter q : kParameters)
+        choices += (choices.empty() ? "" : ", ") + std::string(parameter_name(q));
+      throw Error("unknown parameter '" + name + "' (choose " + choices + ")");
+    }
+    set.set(index_of(*p));
+  }
+  return set;
+}
 
 StrideResult stride_map(double energy, double alpha, double y, double vy, double dt, const std::string& rules,
                         const ModelParameters& model, double max_stride_time, bool jacobian,
-                        double difference_step) {
+                        const std::vector<std::string>& parameters, double difference_step) {
   // A stride is a walk to its next VLO, and the executables' walk checks its start so.
   const WalkSpec spec{model, parse_rules(rules), energy, alpha, {y, vy}, 1, dt, max_stride_time, 1};
   check(validate(spec));
   const WalkSettings settings = spec.settings();
-  NewtonOptions newton;
-  newton.difference_step = difference_step;
-  if (jacobian) check(validate_point_search(settings, energy, newton));
+  const ParameterSet by = parameter_set(parameters);
+  const bool derivatives = jacobian || by.any();
+  if (derivatives) {
+    NewtonOptions newton;
+    newton.difference_step = difference_step;
+    check(validate_point_search(settings, energy, newton));
+  }
   StrideResult r;
   py::gil_scoped_release unlocked;
-  r.stride = stride(settings, energy, spec.start);
-  if (jacobian) {
-    const StrideJacobian j = stride_jacobian(settings, energy, spec.start, difference_step);
-    r.jacobian = j.ok ? j.matrix : Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  if (!derivatives) {
+    r.stride = stride(settings, energy, spec.start);
+    return r;
+  }
+  const StrideDerivatives d =
+      stride_derivatives(settings, energy, spec.start, by, {JacobianMethod::differences, difference_step});
+  r.stride = d.stride;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (jacobian) r.jacobian = d.ok ? d.dz : Eigen::Matrix2d::Constant(nan);
+  for (Parameter p : kParameters) {
+    if (by.test(index_of(p))) {
+      r.by_parameter.emplace_back(
+          parameter_name(p), d.ok ? Eigen::Vector2d(d.dp.col(index_of(p))) : Eigen::Vector2d::Constant(nan));
+    }
   }
   return r;
 }
@@ -225,23 +257,7 @@ py::object scan(const std::tuple<double, double, int>& energy, const std::tuple<
     run.wall_seconds = seconds_since(start);
   }
   if (!complete) throw py::error_already_set(); // only SignalCheck cancels, with KeyboardInterrupt set
-  // The scan file's layout exists only as its writer (scan_file.cpp) so far: the Dataset is the
-  // file it writes, read back as open_scan reads it.
-  const py::object tempfile = py::module_::import("tempfile");
-  const py::tuple made =
-      tempfile.attr("mkstemp")(py::arg("suffix") = ".h5", py::arg("prefix") = "slipwalk-scan-");
-  const py::module_ os = py::module_::import("os");
-  os.attr("close")(made[0]);
-  const std::string path = py::str(made[1]);
-  try {
-    write_scan_file(path, run, results, provenance("slipwalk.scan"));
-    py::object ds = open_scan(path);
-    os.attr("remove")(path);
-    return ds;
-  } catch (...) {
-    os.attr("remove")(path);
-    throw;
-  }
+  return python::to_xarray(scan_dataset(run, results, provenance("slipwalk.scan")));
 }
 
 } // namespace
@@ -317,7 +333,15 @@ steps_taken, strides, ...). The VLOs are those a scan records for the configurat
           "step_time", [](const StrideResult& r) { return r.stride.step_time; }, "VLO to VLO [s]")
       .def_property_readonly(
           "jacobian", [](const StrideResult& r) { return r.jacobian; },
-          "dP/dz, 2x2 over (y, vy), with jacobian=True (NaN where a stride of the stencil failed); else None")
+          "dP/dz, 2x2 over (y, vy), with jacobian=True (NaN where a stride it needs fails); else None")
+      .def_property_readonly(
+          "parameter_derivatives",
+          [](const StrideResult& r) {
+            py::dict out;
+            for (const auto& [name, column] : r.by_parameter) out[py::str(name)] = column;
+            return out;
+          },
+          "dP/dp for each of `parameters`, by name: (dy/dp, dvy/dp) per unit of p")
       .def("__repr__", [](const StrideResult& r) {
         return "Stride(status='" + std::string(status_name(r.stride.status)) +
                "', z=" + py::repr(py::make_tuple(r.stride.next.y, r.stride.next.vy)).cast<std::string>() +
@@ -328,15 +352,19 @@ steps_taken, strides, ...). The VLOs are those a scan records for the configurat
   m.def("stride_map", &stride_map, py::arg("energy"), py::arg("alpha"), py::arg("y"), py::arg("vy") = 0.0,
         py::arg("dt") = kDefaultMapDt, py::arg("rules") = std::string(rules_name(Rules::physical)),
         py::arg("model") = model, py::arg("max_stride_time") = walk_defaults.max_stride_time,
-        py::arg("jacobian") = false, py::arg("difference_step") = newton.difference_step,
+        py::arg("jacobian") = false, py::arg("parameters") = std::vector<std::string>{},
+        py::arg("difference_step") = newton.difference_step,
         R"(The stride map P at z = (y, vy): one stride from a VLO of height y [m] and vertical
 velocity vy [m/s] at energy [J] and touchdown angle alpha [rad] to the next VLO, by RK4 at
 dt [s] (find_fixed_points' map step by default).
 
-With jacobian=True, also dP/dz, the 2x2 Jacobian over (y, vy), by the core's stride_jacobian
-(central differences with step difference_step [m, m/s]).
+With jacobian=True, also dP/dz, the 2x2 Jacobian over (y, vy); with parameters (names among
+energy, alpha, stiffness, mass, leg_length, gravity), dP/dp for each. Both by the core's
+stride_derivatives, as find_fixed_points takes its eigenvalues (central differences with step
+difference_step [m, m/s], Richardson-extrapolated from it and its half).
 
-Returns a Stride: status, z (P(z) as (y, vy)), step_length [m], step_time [s], jacobian.)");
+Returns a Stride: status, z (P(z) as (y, vy)), step_length [m], step_time [s], jacobian,
+parameter_derivatives.)");
 
   m.def("fixed_points", &fixed_points, py::arg("energy"), py::arg("alpha"), py::arg("dt") = kDefaultMapDt,
         py::arg("rules") = std::string(rules_name(Rules::physical)), py::arg("model") = model,

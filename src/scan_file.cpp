@@ -1,11 +1,9 @@
 #include <slipwalk/io/scan_file.hpp>
 
-#include <numeric>
 #include <vector>
 
 #include <slipwalk/io/config.hpp>
 #include <slipwalk/io/error.hpp>
-#include "file_header.hpp"
 #include "h5.hpp"
 
 namespace slipwalk {
@@ -18,12 +16,6 @@ std::vector<std::string> with(std::vector<std::string> dims, const std::string& 
   return dims;
 }
 
-std::vector<std::int32_t> iota(int count, int first) {
-  std::vector<std::int32_t> v(count);
-  std::iota(v.begin(), v.end(), first);
-  return v;
-}
-
 std::vector<double> axis_values(const Axis& a) {
   std::vector<double> v(a.count);
   for (int i = 0; i < a.count; ++i) v[i] = a.value(i);
@@ -34,84 +26,81 @@ std::span<const std::int8_t> as_int8(const std::vector<Status>& s) {
   return {reinterpret_cast<const std::int8_t*>(s.data()), s.size()};
 }
 
-void write_status_flags(hid_t dataset) { h5::write_flags(dataset, kFileStatuses, status_name); }
-
 } // namespace
 
-void write_scan_file(const std::string& path, const ScanRun& run, const ScanResults& r,
-                     const Provenance& provenance) {
+Dataset scan_dataset(const ScanRun& run, const ScanResults& r, const Provenance& provenance) {
   const ScanSpec& spec = run.spec;
-  h5::Writer file(path);
-  const hid_t root = file.root();
-  write_header(root, "scan", kScanSchemaVersion, "slipwalk scan of the bipedal spring-mass walker",
-               provenance);
-  h5::write_attribute(root, "rules", std::string(rules_name(spec.rules)));
-  write_integrator(root, run.integrator);
-  write_model(root, spec.model);
-  h5::write_attribute(root, "dt", spec.dt);
-  h5::write_attribute(root, "strides", std::int64_t{spec.strides});
-  h5::write_attribute(root, "survival_dt", spec.survival_dt);
-  h5::write_attribute(root, "survival_steps", std::int64_t{spec.survival_steps});
-  h5::write_attribute(root, "max_stride_time", spec.max_stride_time);
-  h5::write_attribute(root, "locate_events", std::int64_t{spec.locate_events});
-  h5::write_attribute(root, "index_begin", run.begin);
-  h5::write_attribute(root, "index_end", run.end);
-  h5::write_attribute(root, "threads", std::int64_t{run.threads});
-  h5::write_attribute(root, "wall_seconds", run.wall_seconds);
-  h5::write_attribute(root, "configuration", to_toml(spec));
+  Dataset d;
+  d.add_attributes(header_attributes("scan", kScanSchemaVersion,
+                                     "slipwalk scan of the bipedal spring-mass walker", provenance));
+  d.add_attributes({{"rules", std::string(rules_name(spec.rules))}});
+  d.add_attributes(integrator_attributes(run.integrator));
+  d.add_attributes(model_attributes(spec.model));
+  d.add_attributes({{"dt", spec.dt},
+                    {"strides", std::int64_t{spec.strides}},
+                    {"survival_dt", spec.survival_dt},
+                    {"survival_steps", std::int64_t{spec.survival_steps}},
+                    {"max_stride_time", spec.max_stride_time},
+                    {"locate_events", std::int64_t{spec.locate_events}},
+                    {"index_begin", run.begin},
+                    {"index_end", run.end},
+                    {"threads", std::int64_t{run.threads}},
+                    {"wall_seconds", run.wall_seconds},
+                    {"configuration", to_toml(spec)}});
 
-  const std::vector<double> energy = axis_values(spec.grid.energy);
-  const std::vector<double> alpha = axis_values(spec.grid.alpha);
-  const std::vector<std::int32_t> y0_index = iota(spec.grid.y0_fraction.count, 0);
-  const std::vector<std::int32_t> vlo = iota(spec.strides + 1, 0);
-  const std::vector<std::int32_t> step = iota(spec.strides, 1);
-  file.dimension<double>("energy", energy, "J", "total mechanical energy");
-  file.dimension<double>("alpha", alpha, "rad", "leg angle at touchdown from the horizontal");
-  file.dimension<std::int32_t>("y0_index", y0_index, "", "index of the initial height");
-  file.dimension<std::int32_t>("vlo", vlo, "", "VLO number, 0 the start");
-  file.dimension<std::int32_t>("step", step, "", "stride number");
+  d.add_dimension("energy", axis_values(spec.grid.energy), "J", "total mechanical energy");
+  d.add_dimension("alpha", axis_values(spec.grid.alpha), "rad", "leg angle at touchdown from the horizontal");
+  d.add_dimension("y0_index", index_values(spec.grid.y0_fraction.count), "", "index of the initial height");
+  d.add_dimension("vlo", index_values(spec.strides + 1), "", "VLO number, 0 the start");
+  d.add_dimension("step", index_values(spec.strides, 1), "", "stride number");
 
-  file.variable<double>("y0_fraction", {"y0_index"}, axis_values(spec.grid.y0_fraction),
-                        "initial height as a fraction of [l0 sin(alpha), l0]", "1");
-  std::vector<double> y0(alpha.size() * y0_index.size());
+  d.add_variable("y0_fraction", {"y0_index"}, axis_values(spec.grid.y0_fraction),
+                 "initial height as a fraction of [l0 sin(alpha), l0]", "1");
+  std::vector<double> y0(std::size_t(spec.grid.alpha.count) * spec.grid.y0_fraction.count);
   for (int j = 0; j < spec.grid.alpha.count; ++j) {
     for (int k = 0; k < spec.grid.y0_fraction.count; ++k) {
       y0[j * spec.grid.y0_fraction.count + k] = spec.grid.y0(j, k, spec.model.leg_length);
     }
   }
-  file.variable<double>("y0", {"alpha", "y0_index"}, y0, "initial height at the start VLO", "m");
+  d.add_variable("y0", {"alpha", "y0_index"}, std::move(y0), "initial height at the start VLO", "m");
 
-  const auto on_grid = [&](h5::Id dataset) {
-    h5::write_attribute(dataset.get(), "coordinates", std::string("y0"));
+  // Every per-configuration variable refers to `r` and has y0 as a coordinate.
+  const auto on_grid = [&](std::string name, std::vector<std::string> dims, Values values,
+                           std::string long_name, std::string units = "") -> Variable& {
+    Variable& v = d.add_variable(std::move(name), std::move(dims), std::move(values), std::move(long_name),
+                                 std::move(units));
+    v.attributes.push_back({"coordinates", std::string("y0")});
+    return v;
   };
-  {
-    h5::Id ds =
-        file.variable<std::int8_t>("status", kGridDims, as_int8(r.status), "outcome of the stride run");
-    write_status_flags(ds.get());
-    on_grid(std::move(ds));
-  }
-  on_grid(
-      file.variable<std::int8_t>("strides", kGridDims, r.strides_completed, "VLOs reached after the start"));
-  on_grid(file.variable<double>("y_vlo", with(kGridDims, "vlo"), r.y_vlo, "height at each VLO", "m"));
-  on_grid(file.variable<double>("vy_vlo", with(kGridDims, "vlo"), r.vy_vlo, "vertical velocity at each VLO",
-                                "m s-1"));
-  on_grid(file.variable<double>("t_vlo", with(kGridDims, "vlo"), r.t_vlo, "time of each VLO", "s"));
-  on_grid(file.variable<double>("step_length", with(kGridDims, "step"), r.step_length,
-                                "stance toe at the VLO minus the previous VLO's", "m"));
-  on_grid(file.variable<double>("energy_error", kGridDims, r.energy_error,
-                                "largest |E(t) - E0| / E0 over the stride run", "1"));
-  on_grid(file.variable<double>("t_end", kGridDims, r.t_end, "time the stride run ended", "s"));
-  on_grid(file.variable<std::int32_t>("integration_steps", kGridDims, r.integration_steps,
-                                      "integrator steps of both runs (RK4 or CVODE)"));
-  on_grid(file.variable<std::int8_t>("steps_survived", kGridDims, r.steps_survived,
-                                     "touchdowns survived in the survival test (-1: not tested)"));
-  {
-    h5::Id ds = file.variable<std::int8_t>("survival_status", kGridDims, as_int8(r.survival_status),
-                                           "outcome of the survival test");
-    write_status_flags(ds.get());
-    on_grid(std::move(ds));
-  }
-  file.close();
+  const auto status_flags = [](Variable& v) {
+    FlagSet flags = flag_set(kFileStatuses, status_name);
+    v.attributes.push_back({"flag_values", std::move(flags.values)});
+    v.attributes.push_back({"flag_meanings", std::move(flags.meanings)});
+  };
+  status_flags(on_grid("status", kGridDims, as_int8(r.status), "outcome of the stride run"));
+  on_grid("strides", kGridDims, std::span<const std::int8_t>(r.strides_completed),
+          "VLOs reached after the start");
+  on_grid("y_vlo", with(kGridDims, "vlo"), std::span<const double>(r.y_vlo), "height at each VLO", "m");
+  on_grid("vy_vlo", with(kGridDims, "vlo"), std::span<const double>(r.vy_vlo),
+          "vertical velocity at each VLO", "m s-1");
+  on_grid("t_vlo", with(kGridDims, "vlo"), std::span<const double>(r.t_vlo), "time of each VLO", "s");
+  on_grid("step_length", with(kGridDims, "step"), std::span<const double>(r.step_length),
+          "stance toe at the VLO minus the previous VLO's", "m");
+  on_grid("energy_error", kGridDims, std::span<const double>(r.energy_error),
+          "largest |E(t) - E0| / E0 over the stride run", "1");
+  on_grid("t_end", kGridDims, std::span<const double>(r.t_end), "time the stride run ended", "s");
+  on_grid("integration_steps", kGridDims, std::span<const std::int32_t>(r.integration_steps),
+          "integrator steps of both runs (RK4 or CVODE)");
+  on_grid("steps_survived", kGridDims, std::span<const std::int8_t>(r.steps_survived),
+          "touchdowns survived in the survival test (-1: not tested)");
+  status_flags(
+      on_grid("survival_status", kGridDims, as_int8(r.survival_status), "outcome of the survival test"));
+  return d;
+}
+
+void write_scan_file(const std::string& path, const ScanRun& run, const ScanResults& r,
+                     const Provenance& provenance) {
+  write_dataset(path, scan_dataset(run, r, provenance));
 }
 
 ScanFile read_scan_file(const std::string& path) {

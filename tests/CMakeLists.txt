@@ -51,3 +51,16 @@ foreach(group ScanPlots StatusPlots WalkPlots FixedPointPlots BadInput)
   set_tests_properties("plots: ${group}" PROPERTIES ENVIRONMENT
     "SLIPWALK_SCAN_GRID=$<TARGET_FILE:scan_grid>;SLIPWALK_FIND_FIXED_POINTS=$<TARGET_FILE:find_fixed_points>;SLIPWALK_WALK=$<TARGET_FILE:walk>;SLIPWALK_PLOT=${PROJECT_SOURCE_DIR}/apps/slipwalk_plot.py;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/matplotlib")
 endforeach()
+
+# The installed package, used by a project outside this tree as its README says
+# (tests/package/run.cmake): installed into a scratch prefix, then built against and run.
+set(python_install_dir "")
+if(SLIPWALK_BUILD_PYTHON)
+  set(python_install_dir ${SLIPWALK_PYTHON_INSTALL_DIR})
+endif()
+add_test(NAME "package: consumer"
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package "-DGENERATOR=${CMAKE_GENERATOR}"
+                 -DCXX_COMPILER=${CMAKE_CXX_COMPILER} "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+                 -DPYTHON=${SLIPWALK_PYTHON} -DPYTHON_INSTALL_DIR=${python_install_dir}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)

@@ -34,8 +34,11 @@ struct Attribute {
   AttributeValue value;
 };
 
-/// A variable's values, row-major over its dimensions.
-using Values = std::variant<std::vector<double>, std::vector<std::int8_t>, std::vector<std::int32_t>>;
+/// A variable's values, row-major over its dimensions: its own, or (a span) the caller's, for
+/// large arrays that outlive the Dataset (a scan's results, written or converted in place).
+using Values =
+    std::variant<std::vector<double>, std::vector<std::int8_t>, std::vector<std::int32_t>,
+                 std::span<const double>, std::span<const std::int8_t>, std::span<const std::int32_t>>;
 
 struct Variable {
   std::string name;

@@ -7,6 +7,7 @@
 
 #include <slipwalk/scan.hpp>
 
+#include <slipwalk/io/dataset.hpp>
 #include <slipwalk/io/integrators.hpp>
 #include <slipwalk/io/provenance.hpp>
 
@@ -25,7 +26,12 @@ struct ScanRun {
   int threads = 1;
 };
 
-/// Writes `results` to `path` (a temporary name: see PendingOutput).
+/// The scan file's whole content: the root attributes (the header with `provenance`, the
+/// settings, the configuration text), the grid's dimensions and the variables. The
+/// per-configuration variables refer to `results`' arrays, so it must not outlive them.
+Dataset scan_dataset(const ScanRun& run, const ScanResults& results, const Provenance& provenance);
+
+/// Writes scan_dataset(run, results, provenance) to `path` (a temporary name: see PendingOutput).
 void write_scan_file(const std::string& path, const ScanRun& run, const ScanResults& results,
                      const Provenance& provenance);
 

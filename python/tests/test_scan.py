@@ -1,0 +1,114 @@
+"""slipwalk.scan and slipwalk.open_scan against scan_grid and its scan.h5."""
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import slipwalk
+from conftest import FIND_FIXED_POINTS, SCAN_GRID, app_error, assert_same_content, open_file, run_app
+
+# A small grid around the seed's stable band, where some configurations walk and others fail.
+GRID = dict(energy=(810.0, 840.0, 6), alpha=(1.1, 1.3, 5), y0_fraction=(0.0, 1.0, 4))
+GRID_FLAGS = ["--energy-min", 810, "--energy-max", 840, "--energy-count", 6, "--alpha-min", 1.1,
+              "--alpha-max", 1.3, "--alpha-count", 5, "--y0-count", 4]
+
+
+@pytest.mark.parametrize("rules", ["physical", "seed"])
+def test_same_content_as_scan_grid(tmp_path, rules):
+    path = tmp_path / "scan.h5"
+    run_app(SCAN_GRID, *GRID_FLAGS, "--rules", rules, "--survival-steps", 4, "--threads", 2, "-q", "-o", path)
+    ds = slipwalk.scan(**GRID, rules=rules, survival_steps=4, threads=2)
+    assert ds.attrs["program"] == "slipwalk.scan"
+    assert_same_content(ds, open_file(path))
+    assert 0 < int((ds.status == 0).sum()) < ds.status.size  # some walk, some fail
+
+
+def test_the_seed_scan_as_scan_grid_counts_it():
+    """The README's seed scan: 8387 of 30000 complete 2 strides, 2395 survive 10 touchdowns."""
+    ds = slipwalk.scan()
+    assert ds.status.size == 30000 and int((ds.status == 0).sum()) == 8387
+    assert int((ds.steps_survived == 10).sum()) == 2395
+    assert float(ds.energy_error.where(ds.status == 0).max()) < 2e-11
+
+
+def test_the_same_for_any_thread_count():
+    one = slipwalk.scan(**GRID, threads=1)
+    two = slipwalk.scan(**GRID, threads=2)
+    assert (one.attrs.pop("threads"), two.attrs.pop("threads")) == (1, 2)
+    assert_same_content(one, two)
+
+
+def test_open_scan_reads_what_xarray_reads(tmp_path):
+    path = tmp_path / "scan.h5"
+    run_app(SCAN_GRID, *GRID_FLAGS, "-q", "-o", path)
+    xr.testing.assert_identical(slipwalk.open_scan(str(path)), open_file(path))
+
+
+def test_open_scan_refuses_what_find_fixed_points_refuses(tmp_path):
+    walk = tmp_path / "not_a_scan.h5"
+    run_app(os.environ["SLIPWALK_WALK"], "--energy", 839, "--alpha", 1.068, "--y0", 0.995, "-o", walk)
+    text = tmp_path / "text.h5"
+    text.write_text("not HDF5\n")
+    for path in (walk, text, tmp_path / "missing.h5"):
+        with pytest.raises(ValueError) as raised:
+            slipwalk.open_scan(str(path))
+        assert str(raised.value) == app_error(FIND_FIXED_POINTS, path)
+
+
+@pytest.mark.parametrize("python, app", [
+    (dict(energy=(800, 840, 0)), ["--energy-count", 0]),
+    (dict(alpha=(1.2, 1.1, 5)), ["--alpha-min", 1.2, "--alpha-max", 1.1, "--alpha-count", 5]),
+    (dict(alpha=(0.0, 1.5, 5)), ["--alpha-min", 0]),
+    (dict(y0_fraction=(0.0, 1.5, 5)), ["--y0-max", 1.5]),
+    (dict(dt=float("nan")), ["--dt", "nan"]),
+    (dict(strides=0), ["--strides", 0]),
+    (dict(survival_steps=101), ["--survival-steps", 101]),
+    (dict(model=None), None),
+])
+def test_bad_input_raises_the_executables_message(python, app):
+    if app is None:  # not a Model at all: Python's own TypeError
+        with pytest.raises(TypeError):
+            slipwalk.scan(**python)
+        return
+    with pytest.raises(ValueError) as raised:
+        slipwalk.scan(**python)
+    assert str(raised.value) == app_error(SCAN_GRID, *app)
+
+
+def test_bad_thread_count():
+    with pytest.raises(ValueError, match="threads must be at least 1, got -2"):
+        slipwalk.scan(**GRID, threads=-2)
+
+
+CHILD = """
+import sys, time
+import slipwalk
+print("scanning", flush=True)
+start = time.monotonic()
+try:
+    slipwalk.scan(energy=(800, 840, 100), alpha=(1.0, 1.5, 100), y0_fraction=(0, 1, 50))
+except KeyboardInterrupt:
+    print("interrupted after %.2f s" % (time.monotonic() - start), flush=True)
+    raise
+print("finished", flush=True)
+"""
+
+
+def test_ctrl_c_interrupts_a_scan():
+    """SIGINT half a second into a scan of half a million configurations (seconds of work) ends it
+    with KeyboardInterrupt within a second."""
+    child = subprocess.Popen([sys.executable, "-c", CHILD], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             text=True, env=os.environ)
+    assert child.stdout.readline().strip() == "scanning"
+    time.sleep(0.5)
+    sent = time.monotonic()
+    child.send_signal(signal.SIGINT)
+    out, err = child.communicate(timeout=60)
+    assert time.monotonic() - sent < 1.0
+    assert child.returncode != 0 and "KeyboardInterrupt" in err and "interrupted after" in out
+    assert "finished" not in out
