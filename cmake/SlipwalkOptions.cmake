@@ -1,6 +1,6 @@
 # Options and compiler flags of slipwalk's own targets.
 
-option(SLIPWALK_WERROR "Treat warnings on slipwalk's own targets as errors" ON)
+option(SLIPWALK_WERROR "Treat warnings on slipwalk's own targets as errors" ${PROJECT_IS_TOP_LEVEL})
 option(SLIPWALK_NATIVE "Compile for this machine's CPU (-march=native)" ON)
 
 # Flags for every slipwalk target. (-ffp-contract=off, which bit-identity needs, comes with

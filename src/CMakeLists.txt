@@ -34,11 +34,14 @@ add_library(slipwalk_io STATIC
 add_dependencies(slipwalk_io slipwalk_revision)
 # Its public headers are include/slipwalk/io/ and name no HDF5 type; h5.hpp and
 # file_header.hpp stay private here.
-target_include_directories(slipwalk_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
-# OpenMP by name: its scans are compiled here, and an installed slipwalk::core has OpenMP only
-# where the consumer asks for it.
-target_link_libraries(slipwalk_io PUBLIC slipwalk::core PRIVATE HDF5::HDF5 hdf5::hdf5_hl tomlplusplus::tomlplusplus
-                                                          OpenMP::OpenMP_CXX)
+target_include_directories(slipwalk_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS}
+                                               ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_definitions(slipwalk_io PRIVATE ${HDF5_DEFINITIONS})
+# HDF5 by its library files, which the installed package records, so that its consumers need
+# not find HDF5 (FindHDF5 wants the C language); OpenMP by name, as its scans are compiled here
+# and an installed slipwalk::core has OpenMP only where the consumer asks for it.
+target_link_libraries(slipwalk_io PUBLIC slipwalk::core PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES}
+                                                          tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX)
 set_target_properties(slipwalk_io PROPERTIES EXPORT_NAME io)
 add_library(slipwalk::io ALIAS slipwalk_io)
 target_compile_definitions(slipwalk_io PRIVATE SLIPWALK_WITH_CVODE=$<BOOL:${SLIPWALK_WITH_CVODE}>)
@@ -55,5 +58,6 @@ if(SLIPWALK_BUILD_APPS)
   target_link_libraries(slipwalk_cli INTERFACE slipwalk_io CLI11::CLI11)
 endif()
 add_library(slipwalk_h5 INTERFACE)
-target_include_directories(slipwalk_h5 INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(slipwalk_h5 INTERFACE slipwalk_io HDF5::HDF5 hdf5::hdf5_hl)
+target_include_directories(slipwalk_h5 INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(slipwalk_h5 INTERFACE ${HDF5_DEFINITIONS})
+target_link_libraries(slipwalk_h5 INTERFACE slipwalk_io ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES})

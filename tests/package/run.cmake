@@ -4,6 +4,8 @@
 # the build has it, imports the installed Python module with PYTHONPATH set to its directory.
 # Inputs: BUILD_DIR, SOURCE_DIR (tests/package), WORK_DIR, GENERATOR, CXX_COMPILER, LAUNCHER (may
 # be empty), PYTHON, PYTHON_INSTALL_DIR (empty without the module).
+cmake_minimum_required(VERSION 3.22) # the policies of the project, for if() and quoted strings
+
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE out)
   message("$ ${ARGN}\n${out}")
@@ -52,7 +54,8 @@ expect_output("end: flight at t = 12.810173 s after 23 steps and 22 strides")
 
 if(PYTHON_INSTALL_DIR)
   set(ENV{PYTHONPATH} ${prefix}/${PYTHON_INSTALL_DIR})
-  run(${PYTHON} -c "import slipwalk; print(slipwalk.__file__); print(slipwalk.walk(839, 1.068, steps=30).attrs['status'])")
+  # One statement a line: a semicolon would split the argument in two.
+  run(${PYTHON} -c "import slipwalk\nprint(slipwalk.__file__)\nprint(slipwalk.walk(839, 1.068, steps=30).attrs['status'])")
   expect_output("${prefix}/${PYTHON_INSTALL_DIR}/slipwalk.")
   expect_output("flight")
 endif()
