@@ -1,10 +1,15 @@
 # The Python module `slipwalk` (pybind11) over the same core and I/O library as the apps, built
 # with their flags (NO_EXTRAS: no link-time optimisation, which would compile the core apart
-# from them), and its pytest suite.
-pybind11_add_module(slipwalk_python MODULE NO_EXTRAS module.cpp xarray.cpp)
+# from them), and its pytest suite. What its functions do is functions.cpp, an object library
+# that the module and the benchmark's timing module share.
+add_library(slipwalk_python_functions OBJECT functions.cpp xarray.cpp)
+set_target_properties(slipwalk_python_functions PROPERTIES CXX_VISIBILITY_PRESET hidden)
+target_link_libraries(slipwalk_python_functions PUBLIC pybind11::module slipwalk_io)
+slipwalk_target_flags(slipwalk_python_functions)
+pybind11_add_module(slipwalk_python MODULE NO_EXTRAS module.cpp)
 set_target_properties(slipwalk_python PROPERTIES OUTPUT_NAME slipwalk LIBRARY_OUTPUT_DIRECTORY
                                                                       ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(slipwalk_python PRIVATE slipwalk_io)
+target_link_libraries(slipwalk_python PRIVATE slipwalk_python_functions)
 slipwalk_target_flags(slipwalk_python)
 
 # Where `cmake --install` puts it, relative to the prefix: Debian's /usr/bin/python3 imports
@@ -27,9 +32,10 @@ if(SLIPWALK_BUILD_TESTS)
   endforeach()
 endif()
 
-# Not installed: the C++ timings python/benchmark.py compares the module's calls with.
+# Not installed: the C++ timings python/benchmark.py compares the module's calls with, of the
+# module's own compiled functions (functions.cpp), so that the code timed is the same.
 pybind11_add_module(slipwalk_timing MODULE NO_EXTRAS timing.cpp)
 set_target_properties(slipwalk_timing PROPERTIES OUTPUT_NAME _slipwalk_timing LIBRARY_OUTPUT_DIRECTORY
                                                                                ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(slipwalk_timing PRIVATE slipwalk::core)
+target_link_libraries(slipwalk_timing PRIVATE slipwalk_python_functions)
 slipwalk_target_flags(slipwalk_timing)

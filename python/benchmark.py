@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """What the Python module costs over C++: one stride through slipwalk.stride_map against the
-core's stride() called from C++, and the seed scan through slipwalk.scan against the scan_grid
-executable (and against run_scan alone). Not a test: it measures. Each figure is the median of
+same compiled function (python/functions.cpp) called from C++, and the seed scan through
+slipwalk.scan against the scan_grid executable (and against the core's run_scan alone). Not a test: it measures. Each figure is the median of
 the repeats, the Python and C++ runs interleaved, and the ratios are within this one run.
 
     PYTHONPATH=build/python /usr/bin/python3 python/benchmark.py build/apps/scan_grid [--repeats N]
@@ -45,7 +45,7 @@ def main():
     print(f"\none stride (E = {E} J, alpha = {ALPHA}, y = {Y} m, dt = {DT} s), median of {args.repeats} x "
           f"{args.calls} calls:")
     print(f"  slipwalk.stride_map   {p * 1e6:9.1f} us")
-    print(f"  stride() from C++     {c * 1e6:9.1f} us")
+    print(f"  the same from C++     {c * 1e6:9.1f} us")
     print(f"  Python / C++: {p / c:.3f}")
 
     python_scan, app_scan, bare_scan = [], [], []

@@ -1,264 +1,31 @@
 // The Python module `slipwalk`: the core's walker, stride map, fixed points and scan, with
-// results as numpy arrays and xarray datasets. No logic of its own: each function validates its
-// arguments with the core's validate functions (so a bad one raises ValueError with the
-// executables' message), calls what the executable calls, and converts the result with the
-// file layout the executable writes (dataset.hpp), so that both give the same fields.
+// results as numpy arrays and xarray datasets. This file gives the functions of functions.hpp
+// their Python signatures (the defaults are the C++ structs' own) and documentation.
 #include <pybind11/eigen.h>
-#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <chrono>
-#include <cstdint>
-#include <limits>
-#include <optional>
 #include <string>
-#include <utility>
+#include <tuple>
 #include <vector>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
-#include <slipwalk/fixed_points.hpp>
-#include <slipwalk/parameters.hpp>
 #include <slipwalk/scan.hpp>
 #include <slipwalk/stride_map.hpp>
 #include <slipwalk/trajectory.hpp>
 #include <slipwalk/version.hpp>
 
-#include <slipwalk/io/config.hpp>
 #include <slipwalk/io/error.hpp>
 #include <slipwalk/io/fixed_points_file.hpp>
-#include <slipwalk/io/integrators.hpp>
-#include <slipwalk/io/scan_file.hpp>
-#include <slipwalk/io/walk_file.hpp>
 
-#include "xarray.hpp"
+#include "functions.hpp"
 
 namespace py = pybind11;
 using namespace slipwalk;
+using namespace slipwalk::python;
 
 namespace {
 
-void check(const std::string& problem) {
-  if (!problem.empty()) throw Error(problem);
-}
-
-/// Where a result came from: `function` of this module, and the Python process's command line.
-Provenance provenance(const std::string& function) {
-  const py::module_ sys = py::module_::import("sys");
-  std::vector<std::string> words{py::str(sys.attr("executable"))};
-  for (const py::handle word : py::getattr(sys, "argv", py::list())) words.push_back(py::str(word));
-  std::vector<char*> argv;
-  for (std::string& w : words) argv.push_back(w.data());
-  return make_provenance(function, static_cast<int>(argv.size()), argv.data());
-}
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-/// The OpenMP threads of the calls made while it lives: `threads`, or all cores for none.
-class Threads {
- public:
-  explicit Threads(std::optional<int> threads) {
-    if (threads && *threads < 1) throw Error("threads must be at least 1, got " + std::to_string(*threads));
-#ifdef _OPENMP
-    if (threads) omp_set_num_threads(*threads);
-#endif
-    count_ = threads ? *threads : detail::omp_max_threads();
-  }
-  ~Threads() {
-#ifdef _OPENMP
-    omp_set_num_threads(before_);
-#endif
-  }
-  Threads(const Threads&) = delete;
-  Threads& operator=(const Threads&) = delete;
-  int count() const { return count_; }
-
- private:
-  int before_ = detail::omp_max_threads();
-  int count_;
-};
-
-/// Axis from (min, max, count).
-Axis axis(const std::tuple<double, double, int>& a) {
-  return {std::get<0>(a), std::get<1>(a), std::get<2>(a)};
-}
 std::tuple<double, double, int> as_tuple(const Axis& a) { return {a.min, a.max, a.count}; }
-
-py::object walk(double energy, double alpha, double y0, double vy0, int steps, double dt,
-                const std::string& rules, const ModelParameters& model, double max_stride_time,
-                bool trajectory, int every) {
-  const WalkSpec spec{model, parse_rules(rules), energy, alpha, {y0, vy0}, steps, dt, max_stride_time, every};
-  check(validate(spec));
-  WalkResult result;
-  {
-    py::gil_scoped_release unlocked;
-    result = run_walk(spec, trajectory);
-  }
-  return python::to_xarray(walk_dataset(spec, result, provenance("slipwalk.walk")));
-}
-
-/// P(z) and, when asked for, its derivatives.
-struct StrideResult {
-  Stride stride;
-  std::optional<Eigen::Matrix2d> jacobian;                           ///< dP/dz
-  std::vector<std::pair<std::string, Eigen::Vector2d>> by_parameter; ///< dP/dp by name
-};
-
-ParameterSet parameter_set(const std::vector<std::string>& names) {
-  ParameterSet set;
-  for (const std::string& name : names) {
-    const std::optional<Parameter> p = parse_parameter(name);
-    if (!p) {
-      std::string choices;
-      for (Parameter q : kParameters)
-        choices += (choices.empty() ? "" : ", ") + std::string(parameter_name(q));
-      throw Error("unknown parameter '" + name + "' (choose " + choices + ")");
-    }
-    set.set(index_of(*p));
-  }
-  return set;
-}
-
-StrideResult stride_map(double energy, double alpha, double y, double vy, double dt, const std::string& rules,
-                        const ModelParameters& model, double max_stride_time, bool jacobian,
-                        const std::vector<std::string>& parameters, double difference_step) {
-  // A stride is a walk to its next VLO, and the executables' walk checks its start so.
-  const WalkSpec spec{model, parse_rules(rules), energy, alpha, {y, vy}, 1, dt, max_stride_time, 1};
-  check(validate(spec));
-  const WalkSettings settings = spec.settings();
-  const ParameterSet by = parameter_set(parameters);
-  const bool derivatives = jacobian || by.any();
-  if (derivatives) {
-    NewtonOptions newton;
-    newton.difference_step = difference_step;
-    check(validate_point_search(settings, energy, newton));
-  }
-  StrideResult r;
-  py::gil_scoped_release unlocked;
-  if (!derivatives) {
-    r.stride = stride(settings, energy, spec.start);
-    return r;
-  }
-  const StrideDerivatives d =
-      stride_derivatives(settings, energy, spec.start, by, {JacobianMethod::differences, difference_step});
-  r.stride = d.stride;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  if (jacobian) r.jacobian = d.ok ? d.dz : Eigen::Matrix2d::Constant(nan);
-  for (Parameter p : kParameters) {
-    if (by.test(index_of(p))) {
-      r.by_parameter.emplace_back(
-          parameter_name(p), d.ok ? Eigen::Vector2d(d.dp.col(index_of(p))) : Eigen::Vector2d::Constant(nan));
-    }
-  }
-  return r;
-}
-
-/// A gait as a record: the fixed-points file's fields, by name.
-py::dict record(const FixedPoint& g) {
-  py::dict out;
-  for (const Field<FixedPoint>& f : kFixedPointFields) {
-    const auto value = [&](int i) -> py::object {
-      const double v = f.value(g, i);
-      if (f.flags) return py::bool_(v != 0.0);
-      if (f.type != FieldType::float64) return py::int_(static_cast<long long>(v));
-      return py::float_(v);
-    };
-    out[f.name] = f.extra ? py::object(py::make_tuple(value(0), value(1))) : value(0);
-  }
-  return out;
-}
-
-py::object fixed_points(double energy, double alpha, double dt, const std::string& rules,
-                        const ModelParameters& model, double tolerance, double difference_step,
-                        const std::vector<std::pair<double, double>>& guesses, std::optional<int> threads,
-                        bool records) {
-  WalkSettings map;
-  map.model = model;
-  map.touchdown_angle = alpha;
-  map.rules = parse_rules(rules);
-  map.dt = dt;
-  NewtonOptions newton;
-  newton.tolerance = tolerance;
-  newton.difference_step = difference_step;
-  check(validate_point_search(map, energy, newton));
-  PointSearch search;
-  for (const auto& [y, vy] : guesses) search.guesses.push_back({y, vy});
-  const Threads team(threads);
-  FixedPointsReport report{"point", model, map.rules, Integrator{}, dt, newton, "", {}, {}, 0.0};
-  {
-    py::gil_scoped_release unlocked;
-    const auto start = std::chrono::steady_clock::now();
-    report.gaits = fixed_points_at(report.integrator, map, energy, search, newton);
-    report.wall_seconds = seconds_since(start);
-  }
-  if (!records) return python::to_xarray(fixed_points_dataset(report, provenance("slipwalk.fixed_points")));
-  py::list out;
-  for (const FixedPoint& g : report.gaits) out.append(record(g));
-  return out;
-}
-
-/// A scan file read back as xarray reads it, after the executables' checks of it.
-py::object open_scan(const std::string& path) {
-  {
-    py::gil_scoped_release unlocked;
-    read_scan_file(path);
-  }
-  const py::object ds = py::module_::import("xarray").attr("open_dataset")(path);
-  const py::object loaded = ds.attr("load")();
-  ds.attr("close")();
-  return loaded;
-}
-
-/// The scan's progress callback: every 50 ms, Python's signal handlers (with the GIL, briefly),
-/// so that Ctrl-C cancels the scan; the KeyboardInterrupt stays set for the caller to raise.
-class SignalCheck {
- public:
-  bool operator()(std::int64_t) {
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_ < std::chrono::milliseconds(50)) return true;
-    last_ = now;
-    py::gil_scoped_acquire locked;
-    return PyErr_CheckSignals() == 0;
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
-
-py::object scan(const std::tuple<double, double, int>& energy, const std::tuple<double, double, int>& alpha,
-                const std::tuple<double, double, int>& y0_fraction, int strides, double dt,
-                int survival_steps, double survival_dt, double max_stride_time, const std::string& rules,
-                const ModelParameters& model, bool locate_events, std::optional<int> threads) {
-  ScanSpec spec;
-  spec.model = model;
-  spec.grid = {axis(energy), axis(alpha), axis(y0_fraction)};
-  spec.rules = parse_rules(rules);
-  spec.strides = strides;
-  spec.dt = dt;
-  spec.survival_steps = survival_steps;
-  spec.survival_dt = survival_dt;
-  spec.max_stride_time = max_stride_time;
-  spec.locate_events = locate_events;
-  check(validate(spec));
-  const Threads team(threads);
-  ScanRun run{spec, Integrator{}, 0, spec.grid.size(), 0.0, team.count()};
-  ScanResults results(spec);
-  bool complete = false;
-  {
-    py::gil_scoped_release unlocked;
-    SignalCheck signals;
-    const auto start = std::chrono::steady_clock::now();
-    complete = run_scan(run.integrator, spec, run.begin, run.end, results, {run.threads, std::ref(signals)});
-    run.wall_seconds = seconds_since(start);
-  }
-  if (!complete) throw py::error_already_set(); // only SignalCheck cancels, with KeyboardInterrupt set
-  return python::to_xarray(scan_dataset(run, results, provenance("slipwalk.scan")));
-}
 
 } // namespace
 

@@ -1,35 +1,44 @@
-// _slipwalk_timing: the C++ side of python/benchmark.py (not installed, not part of the module):
-// the calls slipwalk.stride_map and slipwalk.scan make, timed in C++ with no Python in between.
+// _slipwalk_timing: the C++ side of python/benchmark.py (not installed, not part of the module).
+// It calls the module's own compiled functions (functions.cpp) from C++, with no Python in
+// between, so that what a Python call adds is the difference.
 #include <pybind11/pybind11.h>
 
 #include <chrono>
 
 #include <slipwalk/scan.hpp>
-#include <slipwalk/stride_map.hpp>
+#include <slipwalk/trajectory.hpp>
+
+#include "functions.hpp"
 
 namespace py = pybind11;
 using namespace slipwalk;
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+} // namespace
 
 PYBIND11_MODULE(_slipwalk_timing, m) {
   m.def(
       "stride_seconds",
       [](int calls, double energy, double alpha, double y, double vy, double dt) {
-        WalkSettings settings;
-        settings.touchdown_angle = alpha;
-        settings.dt = dt;
-        double sink = 0.0;
-        double seconds = 0.0;
-        {
-          const py::gil_scoped_release unlocked;
-          const auto start = std::chrono::steady_clock::now();
-          for (int i = 0; i < calls; ++i) sink += stride(settings, energy, {y, vy}).next.y;
-          seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const WalkSpec defaults;
+        const NewtonOptions newton;
+        double sink = 0.0; // the heights' sum, so that no call can be left out
+        const auto start = std::chrono::steady_clock::now();
+        for (int i = 0; i < calls; ++i) {
+          sink += python::stride_map(energy, alpha, y, vy, dt, "physical", defaults.model,
+                                     defaults.max_stride_time, false, {}, newton.difference_step)
+                      .stride.next.y;
         }
-        return py::make_tuple(seconds, sink);
+        return py::make_tuple(seconds_since(start), sink);
       },
       py::arg("calls"), py::arg("energy"), py::arg("alpha"), py::arg("y"), py::arg("vy"), py::arg("dt"),
-      "Seconds for `calls` calls of the core's stride() (and the sum of their heights, so that none is "
-      "optimised away).");
+      "Seconds for `calls` calls from C++ of the function slipwalk.stride_map calls (with its defaults), and "
+      "the sum of the heights it gave.");
   m.def(
       "seed_scan_seconds",
       [](int threads) {
@@ -38,7 +47,7 @@ PYBIND11_MODULE(_slipwalk_timing, m) {
         const py::gil_scoped_release unlocked;
         const auto start = std::chrono::steady_clock::now();
         run_scan(spec, 0, spec.grid.size(), results, {threads, {}});
-        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        return seconds_since(start);
       },
-      py::arg("threads"), "Seconds of run_scan over the seed's scan on `threads` threads.");
+      py::arg("threads"), "Seconds of the core's run_scan over the seed's scan on `threads` threads.");
 }

@@ -12,8 +12,8 @@ FIND_FIXED_POINTS = os.environ["SLIPWALK_FIND_FIXED_POINTS"]
 WALK = os.environ["SLIPWALK_WALK"]
 
 # Attributes that say when, how fast and by what a result was made: they differ between a file
-# and a Python result of the same content.
-PROVENANCE = ("program", "command_line", "created_utc", "wall_seconds")
+# and a Python result of the same content (git_revision too, between two builds of one tree).
+PROVENANCE = ("program", "command_line", "created_utc", "wall_seconds", "git_revision")
 
 
 def run_app(app, *args):

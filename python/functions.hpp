@@ -1,0 +1,60 @@
+#pragma once
+/// \file
+/// What the Python module's functions do, in C++ (module.cpp binds them). No logic of their
+/// own: each checks its arguments with the core's validate functions (so a bad one throws
+/// Error with the executables' message, which Python sees as a ValueError), calls what the
+/// executable calls with the GIL released, and converts the result with the file layout the
+/// executable writes (dataset.hpp), so that both give the same fields.
+#include <pybind11/pybind11.h>
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include <slipwalk/model.hpp>
+#include <slipwalk/stride_map.hpp>
+
+namespace slipwalk::python {
+
+/// Throws Error(problem) unless it is empty: for the results of the validate functions.
+void check(const std::string& problem);
+
+/// `walk` (apps/walk.cpp): the Dataset of walk.h5.
+pybind11::object walk(double energy, double alpha, double y0, double vy0, int steps, double dt,
+                      const std::string& rules, const ModelParameters& model, double max_stride_time,
+                      bool trajectory, int every);
+
+/// P(z) and, when asked for, its derivatives.
+struct StrideResult {
+  Stride stride;
+  std::optional<Eigen::Matrix2d> jacobian;                           ///< dP/dz
+  std::vector<std::pair<std::string, Eigen::Vector2d>> by_parameter; ///< dP/dp by name
+};
+
+/// One stride, with dP/dz if `jacobian` and dP/dp for the named `parameters`.
+StrideResult stride_map(double energy, double alpha, double y, double vy, double dt, const std::string& rules,
+                        const ModelParameters& model, double max_stride_time, bool jacobian,
+                        const std::vector<std::string>& parameters, double difference_step);
+
+/// `find_fixed_points --energy E --alpha A`: the Dataset of fixed_points.h5, or with `records`
+/// a list of dicts of its fields.
+pybind11::object fixed_points(double energy, double alpha, double dt, const std::string& rules,
+                              const ModelParameters& model, double tolerance, double difference_step,
+                              const std::vector<std::pair<double, double>>& guesses,
+                              std::optional<int> threads, bool records);
+
+/// `scan_grid`: the Dataset of scan.h5. Ctrl-C raises KeyboardInterrupt.
+pybind11::object scan(const std::tuple<double, double, int>& energy,
+                      const std::tuple<double, double, int>& alpha,
+                      const std::tuple<double, double, int>& y0_fraction, int strides, double dt,
+                      int survival_steps, double survival_dt, double max_stride_time,
+                      const std::string& rules, const ModelParameters& model, bool locate_events,
+                      std::optional<int> threads);
+
+/// A scan file, checked as find_fixed_points checks it, read into a Dataset.
+pybind11::object open_scan(const std::string& path);
+
+} // namespace slipwalk::python
