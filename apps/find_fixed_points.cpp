@@ -2,6 +2,7 @@
 // at one (energy, touchdown angle).
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -89,7 +90,7 @@ int main(int argc, char** argv) {
   bool overwrite = false;
   bool json = false;
   int threads = 0;
-  double map_dt = 1e-4;
+  double map_dt = kDefaultMapDt;
   WalkSettings point;
   double energy = 0.0;
   NewtonOptions newton;
@@ -109,17 +110,17 @@ int main(int argc, char** argv) {
   Overrides<WalkSettings> model_options;
   add_model_options(app, model_options, [](WalkSettings& s) -> ModelParameters& { return s.model; });
   app.add_option("--map-dt", map_dt, "RK4 step of the stride map [s]")->capture_default_str();
-  std::string jacobian = "variational";
-  CLI::Option* jacobian_option = app.add_option(
+  std::optional<std::string> jacobian;
+  app.add_option(
       "--jacobian", jacobian,
-      "how the stride map's Jacobian is computed: variational (exact, from the stride itself; rk4) or "
-      "differences (Richardson-extrapolated central differences, the cross-check; always with cvode)");
-  CLI::Option* difference_option =
-      app.add_option(
-             "--difference-step", newton.difference_step,
-             "with --jacobian differences: the step of the central differences [m, m/s] (1e-5 with cvode, "
-             "whose map is smooth only to its tolerance)")
-          ->capture_default_str();
+      "how the stride map's Jacobian is computed: variational (exact, from the stride itself; rk4, the "
+      "default) or differences (Richardson-extrapolated central differences, the cross-check; always "
+      "with cvode)");
+  std::optional<double> difference_step;
+  app.add_option("--difference-step", difference_step,
+                 "with --jacobian differences: the step of the central differences [m, m/s] (1e-5 with "
+                 "cvode, whose map is smooth only to its tolerance)")
+      ->default_str(std::to_string(newton.difference_step));
   app.add_option("--tolerance", newton.tolerance, "Newton's tolerance on |P(z) - z|")->capture_default_str();
   CLI::Option* output_option =
       app.add_option("-o,--output", output, "output HDF5 file (scan mode: fixed_points.h5 unless given)");
@@ -141,17 +142,7 @@ int main(int argc, char** argv) {
       throw Error("--rules and --guess are for point mode; a scan file brings its own rules");
     }
     integrator_options.check();
-    newton.jacobian = parse_jacobian(jacobian);
-    if (integrator.name == "cvode") {
-      if (jacobian_option->count() > 0 && newton.jacobian == JacobianMethod::variational) {
-        throw Error("--jacobian variational is for rk4; CVODE maps are differentiated by differences");
-      }
-      newton.jacobian = JacobianMethod::differences;
-      if (difference_option->count() == 0) newton.difference_step = 1e-5;
-    }
-    if (difference_option->count() > 0 && newton.jacobian != JacobianMethod::differences) {
-      throw Error("--difference-step applies to --jacobian differences only");
-    }
+    choose_jacobian(newton, integrator, jacobian, difference_step);
     if (threads_option->count() > 0) {
       if (threads < 1) throw Error("--threads must be at least 1, got " + std::to_string(threads));
       omp_set_num_threads(threads);

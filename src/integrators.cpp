@@ -44,6 +44,24 @@ JacobianMethod parse_jacobian(const std::string& name) {
   throw Error("unknown Jacobian method '" + name.substr(0, 40) + "' (choose variational or differences)");
 }
 
+void choose_jacobian(NewtonOptions& newton, const Integrator& integrator, const std::optional<std::string>& method,
+                     std::optional<double> difference_step) {
+  newton.jacobian = method ? parse_jacobian(*method) : JacobianMethod::variational;
+  if (integrator.name == "cvode") {
+    if (method && newton.jacobian == JacobianMethod::variational) {
+      throw Error("--jacobian variational is for rk4; CVODE maps are differentiated by differences");
+    }
+    newton.jacobian = JacobianMethod::differences;
+    if (!difference_step) newton.difference_step = 1e-5;
+  }
+  if (difference_step) {
+    if (newton.jacobian != JacobianMethod::differences) {
+      throw Error("--difference-step applies to --jacobian differences only");
+    }
+    newton.difference_step = *difference_step;
+  }
+}
+
 std::string describe(const NewtonOptions& newton) {
   if (newton.jacobian == JacobianMethod::variational) return "variational";
   char text[64];

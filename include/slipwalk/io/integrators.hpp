@@ -4,6 +4,7 @@
 /// located), or CVODE where this build has it (SLIPWALK_WITH_CVODE). Only integrators.cpp
 /// knows whether it has; the apps ask it.
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include <slipwalk/fixed_points.hpp>
@@ -32,6 +33,13 @@ std::string describe(const Integrator& integrator, double dt);
 
 /// "variational" or "differences" to JacobianMethod; throws Error naming the choices otherwise.
 JacobianMethod parse_jacobian(const std::string& name);
+
+/// Sets newton.jacobian and newton.difference_step from the user's choices (unset: not given):
+/// variational by default for rk4, always differences for cvode (at step 1e-5 unless given,
+/// its map being smooth only to its tolerance); a difference step only with differences.
+/// Throws Error naming the option (as find_fixed_points spells it) otherwise.
+void choose_jacobian(NewtonOptions& newton, const Integrator& integrator, const std::optional<std::string>& method,
+                     std::optional<double> difference_step);
 
 /// "variational", or "differences, step <h>", for reports.
 std::string describe(const NewtonOptions& newton);
