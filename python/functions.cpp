@@ -145,7 +145,8 @@ py::object walk(double energy, double alpha, double y0, double vy0, int steps, d
 StrideResult stride_map(double energy, double alpha, double y, double vy, double dt, const std::string& rules,
                         const ModelParameters& model, double max_stride_time, bool jacobian,
                         const std::vector<std::string>& parameters,
-                        const std::optional<std::string>& jacobian_method, std::optional<double> difference_step) {
+                        const std::optional<std::string>& jacobian_method,
+                        std::optional<double> difference_step) {
   // A stride is a walk to its next VLO, and the executables' walk checks its start so.
   const WalkSpec spec{model, parse_rules(rules), energy, alpha, {y, vy}, 1, dt, max_stride_time, 1};
   check(validate(spec));
@@ -179,7 +180,8 @@ StrideResult stride_map(double energy, double alpha, double y, double vy, double
 
 py::object fixed_points(double energy, double alpha, double dt, const std::string& rules,
                         const ModelParameters& model, double tolerance,
-                        const std::optional<std::string>& jacobian_method, std::optional<double> difference_step,
+                        const std::optional<std::string>& jacobian_method,
+                        std::optional<double> difference_step,
                         const std::vector<std::pair<double, double>>& guesses, std::optional<int> threads,
                         bool records) {
   WalkSettings map;

@@ -39,7 +39,8 @@ struct StrideResult {
 StrideResult stride_map(double energy, double alpha, double y, double vy, double dt, const std::string& rules,
                         const ModelParameters& model, double max_stride_time, bool jacobian,
                         const std::vector<std::string>& parameters,
-                        const std::optional<std::string>& jacobian_method, std::optional<double> difference_step);
+                        const std::optional<std::string>& jacobian_method,
+                        std::optional<double> difference_step);
 
 /// `find_fixed_points --energy E --alpha A`: the Dataset of fixed_points.h5, or with `records`
 /// a list of dicts of its fields.

@@ -44,8 +44,8 @@ JacobianMethod parse_jacobian(const std::string& name) {
   throw Error("unknown Jacobian method '" + name.substr(0, 40) + "' (choose variational or differences)");
 }
 
-void choose_jacobian(NewtonOptions& newton, const Integrator& integrator, const std::optional<std::string>& method,
-                     std::optional<double> difference_step) {
+void choose_jacobian(NewtonOptions& newton, const Integrator& integrator,
+                     const std::optional<std::string>& method, std::optional<double> difference_step) {
   newton.jacobian = method ? parse_jacobian(*method) : JacobianMethod::variational;
   if (integrator.name == "cvode") {
     if (method && newton.jacobian == JacobianMethod::variational) {

@@ -38,8 +38,8 @@ JacobianMethod parse_jacobian(const std::string& name);
 /// variational by default for rk4, always differences for cvode (at step 1e-5 unless given,
 /// its map being smooth only to its tolerance); a difference step only with differences.
 /// Throws Error naming the option (as find_fixed_points spells it) otherwise.
-void choose_jacobian(NewtonOptions& newton, const Integrator& integrator, const std::optional<std::string>& method,
-                     std::optional<double> difference_step);
+void choose_jacobian(NewtonOptions& newton, const Integrator& integrator,
+                     const std::optional<std::string>& method, std::optional<double> difference_step);
 
 /// "variational", or "differences, step <h>", for reports.
 std::string describe(const NewtonOptions& newton);
