@@ -1,7 +1,15 @@
+# The apps' command lines, parsed and validated apart from their runs (<app>_command.cpp), so
+# that the fuzz targets (tests/fuzz) call the very parsing the apps do.
+add_library(slipwalk_commands STATIC walk_command.cpp find_fixed_points_command.cpp compare_scans_command.cpp
+                                     $<$<BOOL:${SLIPWALK_WITH_CVODE}>:step_size_study_command.cpp>)
+target_include_directories(slipwalk_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(slipwalk_commands PUBLIC slipwalk_cli)
+slipwalk_target_flags(slipwalk_commands)
+
 # Thin executables: parse arguments, call the library, report.
 foreach(app scan_grid find_fixed_points walk compare_scans)
   add_executable(${app} ${app}.cpp)
-  target_link_libraries(${app} PRIVATE slipwalk_cli)
+  target_link_libraries(${app} PRIVATE slipwalk_commands)
   slipwalk_target_flags(${app})
 endforeach()
 
@@ -19,6 +27,6 @@ endif()
 # Needs the CVODE reference.
 if(SLIPWALK_WITH_CVODE)
   add_executable(step_size_study step_size_study.cpp)
-  target_link_libraries(step_size_study PRIVATE slipwalk_cli)
+  target_link_libraries(step_size_study PRIVATE slipwalk_commands)
   slipwalk_target_flags(step_size_study)
 endif()

@@ -7,6 +7,7 @@
 #include <slipwalk/io/scan_compare.hpp>
 #include <slipwalk/io/scan_file.hpp>
 #include "cli.hpp"
+#include "compare_scans_command.hpp"
 
 namespace {
 
@@ -44,18 +45,11 @@ void print_difference(const char* record, const LargestDifference& d) {
 } // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "Compare two scan files of the same grid (from scan_grid with two integrators, rule sets or "
-      "steps): their statuses against each other, and the largest differences of the VLO records "
-      "where both complete their strides.",
-      "compare_scans"};
-  configure_app(app);
-  std::string path_a;
-  std::string path_b;
-  app.add_option("A", path_a, "the first scan file")->required();
-  app.add_option("B", path_b, "the second scan file")->required();
-  if (const int code = parse_command_line(app, argc, argv); code >= 0) return code;
-  try {
+  CompareScansCommand command;
+  if (const int code = parse_compare_scans_command(argc, argv, command); code >= 0) return code;
+  return run_reporting("compare_scans", [&] {
+    const std::string& path_a = command.a;
+    const std::string& path_b = command.b;
     const ScanFile a = read_scan_file(path_a);
     const ScanFile b = read_scan_file(path_b);
     ScanComparison c;
@@ -81,9 +75,6 @@ int main(int argc, char** argv) {
     print_difference("vy_vlo [m/s]", c.vy_vlo);
     print_difference("step_length [m]", c.step_length);
     print_difference("t_vlo [s]", c.t_vlo);
-  } catch (const Error& e) {
-    std::fprintf(stderr, "compare_scans: error: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

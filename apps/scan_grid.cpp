@@ -117,10 +117,8 @@ int main(int argc, char** argv) {
     if (integrator.name == "cvode" && !spec.locate_events) {
       throw Error("unlocated events are for RK4 only; CVODE always locates its roots");
     }
-    if (threads_option->count() > 0 && threads < 1) {
-      throw Error("--threads must be at least 1, got " + std::to_string(threads));
-    }
-    check_output_path(output, overwrite);
+    if (threads_option->count() > 0) check_threads(threads);
+    check_output_path(output, overwrite, {config_path});
     install_interrupt_handler();
 
     ScanRun run{

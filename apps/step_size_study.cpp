@@ -5,11 +5,11 @@
 #include <string>
 #include <vector>
 
-#include <slipwalk/io/config.hpp>
 #include <slipwalk/io/error.hpp>
 #include <slipwalk/io/integrators.hpp>
 #include <slipwalk/io/step_size_study.hpp>
 #include "cli.hpp"
+#include "step_size_study_command.hpp"
 
 namespace {
 
@@ -32,34 +32,15 @@ std::string y_error(const GaitRun& run, const GaitRun& reference) {
 } // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "RK4's error against CVODE at tight tolerances, for dt from 5 ms to 0.1 ms, with events "
-      "located and taken at the first step past their guards (the seed's way): the relative "
-      "energy change and the error of the height at the last VLO, for the seed's stable and "
-      "unstable example gaits. Prints markdown tables.",
-      "step_size_study"};
-  configure_app(app);
-  std::string rules = "physical";
-  WalkSettings settings;
-  settings.goal.strides = 10;
-  Integrator reference{"cvode", {1e-12, 1e-14, 0.01}};
-  app.add_option("--rules", rules, "rule set: physical or seed")->capture_default_str();
-  app.add_option("--strides", settings.goal.strides, "VLOs to walk to")->capture_default_str();
-  app.add_option("--rtol", reference.cvode.relative_tolerance, "the reference's relative tolerance")
-      ->capture_default_str();
-  app.add_option("--atol", reference.cvode.absolute_tolerance, "the reference's absolute tolerance [m, m/s]")
-      ->capture_default_str();
-  app.add_option("--max-step", reference.cvode.max_step, "the reference's largest step [s], 0 for none")
-      ->capture_default_str();
-  if (const int code = parse_command_line(app, argc, argv); code >= 0) return code;
-  try {
-    settings.rules = parse_rules(rules);
-    if (const std::string problem = validate(reference); !problem.empty()) throw Error(problem);
-    if (settings.goal.strides < 1 || settings.goal.strides > 100)
-      throw Error("strides must be between 1 and 100");
+  StepSizeStudyCommand command;
+  if (const int code = parse_step_size_study_command(argc, argv, command); code >= 0) return code;
+  return run_reporting("step_size_study", [&] {
+    const WalkSettings& settings = command.settings;
+    const Integrator& reference = command.reference;
     const std::vector<double> dts{5e-3, 2e-3, 1e-3, 7.5e-4, 5e-4, 2e-4, 1e-4};
     std::printf("step_size_study: RK4 against %s, %s rules, %d strides from the VLO\n",
-                describe(reference, 0.0).c_str(), rules.c_str(), settings.goal.strides);
+                describe(reference, 0.0).c_str(), std::string(rules_name(settings.rules)).c_str(),
+                settings.goal.strides);
     for (const StudyGait& gait : kSeedExampleGaits) {
       const StepSizeStudy study = step_size_study(gait, settings, dts, reference.cvode);
       const GaitRun& r = study.reference;
@@ -77,9 +58,6 @@ int main(int argc, char** argv) {
                     y_error(row.unlocated, r).c_str());
       }
     }
-  } catch (const Error& e) {
-    std::fprintf(stderr, "step_size_study: error: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <functional>
 #include <memory>
+#include <new>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -101,9 +102,34 @@ inline void configure_app(CLI::App& app) {
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
 }
 
+/// An option's help with its accepted range: "<text>, <low> to <high>".
+inline std::string range_help(const std::string& text, double low, double high) {
+  char range[64];
+  std::snprintf(range, sizeof range, ", %g to %g", low, high);
+  return text + range;
+}
+
+/// The most OpenMP threads an app starts (--threads): far more than today's machines have
+/// cores, and few enough that libgomp can start them (it crashes at 100000).
+inline constexpr int kMaxThreads = 1024;
+
+/// Throws Error unless 1 <= `threads` <= kMaxThreads.
+inline void check_threads(int threads) {
+  if (threads < 1 || threads > kMaxThreads) {
+    throw Error("--threads must be at least 1 and at most " + std::to_string(kMaxThreads) + ", got " +
+                std::to_string(threads));
+  }
+}
+
+/// Prints "<program>: error: <message>" as one line of at most about 500 characters (a message
+/// may quote what the user gave: a megabyte, a newline).
+inline void print_error(const std::string& program, const std::string& message) {
+  std::fprintf(stderr, "%s: error: %s\n", program.c_str(), excerpt(message).c_str());
+}
+
 /// Parses argv; on a parse error prints "<program>: error: <what>" and returns its exit code,
 /// on --help prints the help and returns 0; returns -1 when the program should go on.
-inline int parse_command_line(CLI::App& app, int argc, char** argv) {
+inline int parse_command_line(CLI::App& app, int argc, const char* const* argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -111,10 +137,27 @@ inline int parse_command_line(CLI::App& app, int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "%s: error: %s\n", app.get_name().c_str(), e.what());
+    print_error(app.get_name(), e.what());
     return e.get_exit_code() != 0 ? e.get_exit_code() : 2;
   }
   return -1;
+}
+
+/// Runs an app's work, `body()` returning its exit code, and reports how it failed: an Error
+/// in one line (exit 1), an interrupt (exit 130, no output written), memory exhausted (exit 1).
+template <class Body>
+int run_reporting(const std::string& program, Body body) {
+  try {
+    return body();
+  } catch (const Interrupted&) {
+    std::fprintf(stderr, "%s: interrupted; no output written\n", program.c_str());
+    return 130;
+  } catch (const Error& e) {
+    print_error(program, e.what());
+  } catch (const std::bad_alloc&) {
+    print_error(program, "out of memory");
+  }
+  return 1;
 }
 
 } // namespace slipwalk

@@ -2,8 +2,13 @@
 
 #include <toml++/toml.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
-#include <fstream>
+#include <cstring>
 #include <functional>
 #include <map>
 #include <sstream>
@@ -15,6 +20,114 @@ namespace {
 
 std::string where(const std::string& source, const toml::source_region& region) {
   return source + ":" + std::to_string(region.begin.line);
+}
+
+/// The largest experiment text read, from a file or a file's `configuration` attribute [bytes]:
+/// ours are about 1 KB.
+constexpr std::size_t kMaxConfigBytes = 1u << 20;
+
+/// The most levels one statement may open: tables of a header, parts of a dotted key, arrays
+/// and inline tables. toml++ recurses once a level (50000 levels overflow the stack); ours use
+/// two.
+constexpr int kMaxNesting = 32;
+
+/// Throws Error if `text` is too long or a statement in it nests deeper than kMaxNesting,
+/// before toml++ sees it. A light scan of TOML's lexical structure: strings and comments are
+/// skipped, a dot counts in a key (a header, before `=`, or in an inline table), a bracket or
+/// brace everywhere.
+void check_shape(std::string_view text, const std::string& source) {
+  if (text.size() > kMaxConfigBytes) {
+    throw Error(source + ": too long (" + std::to_string(text.size()) + " bytes; an experiment is at most " +
+                std::to_string(kMaxConfigBytes) + ")");
+  }
+  enum class In { code, comment, basic, literal, multiline_basic, multiline_literal } in = In::code;
+  int line = 1;
+  int nesting = 0;     // levels opened by the current statement
+  bool key = true;     // in a key: at a statement's start, in a header, after `{` or `,` in a table
+  bool header = false; // inside [table] or [[array of tables]]
+  bool fresh = true;   // nothing but blanks yet in the statement
+  std::string open;    // the brackets and braces open in the statement's value
+  const auto at = [&](std::size_t i, std::string_view s) { return text.substr(i, s.size()) == s; };
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      if (in == In::comment || in == In::basic || in == In::literal) in = In::code;
+      if (in == In::code && open.empty()) {
+        nesting = 0;
+        key = fresh = true;
+        header = false;
+      }
+      continue;
+    }
+    switch (in) {
+    case In::comment: continue;
+    case In::basic:
+    case In::multiline_basic:
+      if (c == '\\') {
+        if (++i < text.size() && text[i] == '\n') ++line; // an escaped character, or a line's end
+      } else if (in == In::basic ? c == '"' : at(i, "\"\"\"")) {
+        if (in == In::multiline_basic) i += 2;
+        in = In::code;
+      }
+      continue;
+    case In::literal:
+    case In::multiline_literal:
+      if (in == In::literal ? c == '\'' : at(i, "\'\'\'")) {
+        if (in == In::multiline_literal) i += 2;
+        in = In::code;
+      }
+      continue;
+    case In::code: break;
+    }
+    const bool starts = fresh && c != ' ' && c != '\t' && c != '\r';
+    if (starts) fresh = false;
+    switch (c) {
+    case '#': in = In::comment; break;
+    case '"':
+      in = at(i, "\"\"\"") ? In::multiline_basic : In::basic;
+      if (in == In::multiline_basic) i += 2;
+      break;
+    case '\'':
+      in = at(i, "\'\'\'") ? In::multiline_literal : In::literal;
+      if (in == In::multiline_literal) i += 2;
+      break;
+    case '[':
+      ++nesting;
+      if (starts || header) {
+        header = true;
+      } else {
+        open += '[';
+        key = false;
+      }
+      break;
+    case '{':
+      ++nesting;
+      open += '{';
+      key = true;
+      break;
+    case ']':
+    case '}':
+      if (header && open.empty()) {
+        key = false;
+      } else if (!open.empty()) {
+        open.pop_back();
+      }
+      break;
+    case '=': key = false; break;
+    case ',':
+      if (!open.empty() && open.back() == '{') key = true;
+      break;
+    case '.':
+      if (key) ++nesting;
+      break;
+    default: break;
+    }
+    if (nesting > kMaxNesting) {
+      throw Error(source + ":" + std::to_string(line) + ": nested too deeply (more than " +
+                  std::to_string(kMaxNesting) + " levels of tables, dotted keys or arrays in one statement)");
+    }
+  }
 }
 
 double as_number(const toml::node& node, const std::string& key, const std::string& source) {
@@ -40,7 +153,7 @@ void apply(const toml::table& table, const std::map<std::string, Setter>& setter
   for (auto&& [key, node] : table) {
     const std::string name = prefix + std::string(key.str());
     const auto it = setters.find(std::string(key.str()));
-    if (it == setters.end()) throw Error(where(source, key.source()) + ": unknown key " + name);
+    if (it == setters.end()) throw Error(where(source, key.source()) + ": unknown key " + excerpt(name, 60));
     it->second(node, name);
   }
 }
@@ -83,10 +196,11 @@ std::string number_text(double v) {
 Rules parse_rules(const std::string& name) {
   if (name == "physical") return Rules::physical;
   if (name == "seed") return Rules::seed;
-  throw Error("unknown rule set '" + name + "' (choose physical or seed)");
+  throw Error("unknown rule set " + quote(name) + " (choose physical or seed)");
 }
 
 ScanSpec parse_scan_config(std::string_view text, const std::string& source, ScanSpec spec) {
+  check_shape(text, source);
   toml::table document;
   try {
     document = toml::parse(text, source);
@@ -129,11 +243,32 @@ ScanSpec parse_scan_config(std::string_view text, const std::string& source, Sca
 }
 
 ScanSpec read_scan_config(const std::string& path, ScanSpec spec) {
-  std::ifstream in(path);
-  if (!in) throw Error("config file " + path + " cannot be read (missing?)");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_scan_config(text.str(), path, spec);
+  // Non-blocking, so that a FIFO does not hang the open; then only a regular file of a bounded
+  // size is read (not a directory, nor /dev/zero).
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw Error("config file " + path + " cannot be read: " + std::strerror(errno));
+  std::string text;
+  try {
+    struct stat info {};
+    if (::fstat(fd, &info) != 0)
+      throw Error("config file " + path + " cannot be read: " + std::strerror(errno));
+    if (S_ISDIR(info.st_mode)) throw Error("config file " + path + " is a directory");
+    if (!S_ISREG(info.st_mode)) throw Error("config file " + path + " is not a regular file");
+    char buffer[1 << 16];
+    for (;;) {
+      const ssize_t n = ::read(fd, buffer, sizeof buffer);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) throw Error("config file " + path + " cannot be read: " + std::strerror(errno));
+      if (n == 0) break;
+      text.append(buffer, static_cast<std::size_t>(n));
+      if (text.size() > kMaxConfigBytes) break; // check_shape refuses it
+    }
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  ::close(fd);
+  return parse_scan_config(text, path, spec);
 }
 
 std::string to_toml(const ScanSpec& s) {

@@ -1,5 +1,7 @@
 #include "file_header.hpp"
 
+#include <slipwalk/io/config.hpp>
+#include <slipwalk/io/error.hpp>
 #include "h5.hpp"
 
 namespace slipwalk {
@@ -31,6 +33,53 @@ void write_integrator(hid_t object, const Integrator& integrator) {
     h5::write_attribute(object, "atol", integrator.cvode.absolute_tolerance);
     h5::write_attribute(object, "max_step", integrator.cvode.max_step);
   }
+}
+
+void check_header(const h5::Reader& file, const std::string& kind, std::int64_t schema) {
+  if (!file.has_attribute("slipwalk_file") || file.string_attribute("slipwalk_file") != kind) {
+    throw Error(file.path() + ": not a slipwalk " + kind + " file (no slipwalk_file = \"" + kind +
+                "\" attribute)");
+  }
+  const std::int64_t found = file.int_attribute("slipwalk_schema");
+  if (found != schema) {
+    throw Error(file.path() + ": " + kind + " schema version " + std::to_string(found) +
+                " is not known to this build (it reads " + std::to_string(schema) + ")");
+  }
+}
+
+Provenance read_provenance(const h5::Reader& file) {
+  return {file.string_attribute("program"), file.string_attribute("version"),
+          file.string_attribute("git_revision"), file.string_attribute("command_line"),
+          file.string_attribute("created_utc")};
+}
+
+ModelParameters read_model(const h5::Reader& file) {
+  const ModelParameters model{file.double_attribute("mass"), file.double_attribute("leg_length"),
+                              file.double_attribute("stiffness"), file.double_attribute("gravity")};
+  if (const std::string problem = validate(model); !problem.empty())
+    throw Error(file.path() + ": " + problem);
+  return model;
+}
+
+Rules read_rules(const h5::Reader& file) {
+  try {
+    return parse_rules(file.string_attribute("rules"));
+  } catch (const Error& e) {
+    throw Error(file.path() + ": " + e.what());
+  }
+}
+
+Integrator read_integrator(const h5::Reader& file) {
+  Integrator integrator;
+  integrator.name = file.string_attribute("integrator");
+  if (integrator.name == "cvode") {
+    integrator.cvode = {file.double_attribute("rtol"), file.double_attribute("atol"),
+                        file.double_attribute("max_step")};
+  }
+  if (const std::string problem = validate_record(integrator); !problem.empty()) {
+    throw Error(file.path() + ": " + problem);
+  }
+  return integrator;
 }
 
 } // namespace slipwalk

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// The root attributes the file writers share (HDF5 ids, so private to the I/O library): the
-/// header every slipwalk file begins with, the model parameters and the integrator.
+/// The root attributes the file writers and readers share (HDF5 ids, so private to the I/O
+/// library): the header every slipwalk file begins with, the model parameters, the rule set
+/// and the integrator.
 #include <hdf5.h>
 
 #include <cstdint>
@@ -25,5 +26,26 @@ void write_model(hid_t object, const ModelParameters& model);
 /// Writes `integrator` as attributes of `object` (a file's root): `integrator`, and for CVODE
 /// `rtol`, `atol` and `max_step`.
 void write_integrator(hid_t object, const Integrator& integrator);
+
+namespace h5 {
+class Reader;
+}
+
+/// Throws Error unless `file` is a slipwalk file of `kind` (its `slipwalk_file`) in the layout
+/// version `schema` this build reads.
+void check_header(const h5::Reader& file, const std::string& kind, std::int64_t schema);
+
+/// The provenance attributes write_header wrote.
+Provenance read_provenance(const h5::Reader& file);
+
+/// The model parameters at the root, validated (positive, finite).
+ModelParameters read_model(const h5::Reader& file);
+
+/// The `rules` attribute: physical or seed.
+Rules read_rules(const h5::Reader& file);
+
+/// The integrator at the root, validated as a record (validate_record: a file may name CVODE
+/// where this build has none).
+Integrator read_integrator(const h5::Reader& file);
 
 } // namespace slipwalk

@@ -1,9 +1,13 @@
 #include <slipwalk/io/fixed_points_file.hpp>
 
+#include <cmath>
 #include <complex>
 #include <cstdio>
 #include <numeric>
 
+#include <slipwalk/limits.hpp>
+
+#include <slipwalk/io/error.hpp>
 #include "file_header.hpp"
 #include "h5.hpp"
 
@@ -18,10 +22,70 @@ std::string format(const char* pattern, auto... values) {
 
 std::string complex_text(std::complex<double> z) { return format("%9.6f%+9.6fi", z.real(), z.imag()); }
 
-template <class T, class F>
-std::vector<T> each(const std::vector<FixedPoint>& gaits, F f) {
+// The fixed-point file's variables: each field written once, here, for the writer and the
+// reader. The accessors take a gait by reference; the writer only reads through them.
+
+/// A number of each gait: a variable on (fixed_point).
+struct GaitField {
+  const char* name;
+  const char* long_name;
+  const char* units;
+  double& (*of)(FixedPoint&);
+};
+const GaitField kGaitFields[] = {
+    {"energy", "total energy", "J", [](FixedPoint& g) -> double& { return g.energy; }},
+    {"alpha", "touchdown angle", "rad", [](FixedPoint& g) -> double& { return g.alpha; }},
+    {"y", "height at the VLO", "m", [](FixedPoint& g) -> double& { return g.z.y; }},
+    {"vy", "vertical velocity at the VLO", "m s-1", [](FixedPoint& g) -> double& { return g.z.vy; }},
+    {"vx", "horizontal velocity at the VLO", "m s-1", [](FixedPoint& g) -> double& { return g.vx; }},
+    {"max_modulus", "largest eigenvalue modulus of the one-stride map", "1",
+     [](FixedPoint& g) -> double& { return g.eig.max_modulus; }},
+    {"step_length", "step length", "m", [](FixedPoint& g) -> double& { return g.step_length; }},
+    {"step_time", "time from VLO to VLO", "s", [](FixedPoint& g) -> double& { return g.step_time; }},
+    {"speed", "mean forward speed, step length over step time", "m s-1",
+     [](FixedPoint& g) -> double& { return g.speed; }},
+    {"residual", "max |P(z*) - z*| over (y [m], vy [m/s])", "",
+     [](FixedPoint& g) -> double& { return g.residual; }},
+};
+
+/// A number of each grid configuration that met the seed's criterion: a variable on (candidate).
+struct CandidateField {
+  const char* name;
+  const char* long_name;
+  const char* units;
+  double& (*of)(Candidate&);
+};
+const CandidateField kCandidateFields[] = {
+    {"candidate_energy", "energy of the configuration", "J",
+     [](Candidate& c) -> double& { return c.energy; }},
+    {"candidate_alpha", "touchdown angle of the configuration", "rad",
+     [](Candidate& c) -> double& { return c.alpha; }},
+    {"candidate_y0", "initial height of the configuration", "m",
+     [](Candidate& c) -> double& { return c.y0; }},
+};
+
+const h5::Flags kStableFlags{{0, 1}, "unstable stable"};
+const std::vector<std::string> kOnGait{"fixed_point"};
+const std::vector<std::string> kOnEig{"fixed_point", "eig"};
+const std::vector<std::string> kOnCandidate{"candidate"};
+
+template <class T, class Item, class Of>
+std::vector<T> column(const std::vector<Item>& items, Of of) {
   std::vector<T> v;
-  for (const FixedPoint& g : gaits) v.push_back(static_cast<T>(f(g)));
+  v.reserve(items.size());
+  for (const Item& item : items) v.push_back(static_cast<T>(of(const_cast<Item&>(item))));
+  return v;
+}
+
+std::vector<std::int32_t> index(std::size_t n) {
+  std::vector<std::int32_t> v(n);
+  std::iota(v.begin(), v.end(), 0);
+  return v;
+}
+
+double positive_attribute(const h5::Reader& file, const std::string& name) {
+  const double v = file.double_attribute(name);
+  if (!(v > 0.0 && std::isfinite(v))) throw Error(file.path() + ": attribute " + name + " must be positive");
   return v;
 }
 
@@ -43,44 +107,21 @@ void write_fixed_points_file(const std::string& path, const FixedPointsReport& r
   h5::write_attribute(root, "newton_tolerance", r.newton.tolerance);
   h5::write_attribute(root, "wall_seconds", r.wall_seconds);
 
-  const auto index = [](std::size_t n) {
-    std::vector<std::int32_t> v(n);
-    std::iota(v.begin(), v.end(), 0);
-    return v;
-  };
   const std::vector<FixedPoint>& g = r.gaits;
   file.dimension<std::int32_t>("fixed_point", index(g.size()), "", "fixed point number");
   file.dimension<std::int32_t>("eig", index(2), "", "eigenvalue number, largest modulus first");
   file.dimension<std::int32_t>("candidate", index(r.candidates.size()), "",
                                "grid configuration meeting the seed's criterion");
-  const std::vector<std::string> fp{"fixed_point"};
-  file.variable<double>("energy", fp, each<double>(g, [](auto& x) { return x.energy; }), "total energy", "J");
-  file.variable<double>("alpha", fp, each<double>(g, [](auto& x) { return x.alpha; }), "touchdown angle",
-                        "rad");
-  file.variable<double>("y", fp, each<double>(g, [](auto& x) { return x.z.y; }), "height at the VLO", "m");
-  file.variable<double>("vy", fp, each<double>(g, [](auto& x) { return x.z.vy; }),
-                        "vertical velocity at the VLO", "m s-1");
-  file.variable<double>("vx", fp, each<double>(g, [](auto& x) { return x.vx; }),
-                        "horizontal velocity at the VLO", "m s-1");
-  h5::Id stable =
-      file.variable<std::int8_t>("stable", fp, each<std::int8_t>(g, [](auto& x) { return x.stable; }),
-                                 "both eigenvalues inside the unit circle");
-  const std::int8_t flags[] = {0, 1};
-  h5::write_attribute(stable.get(), "flag_values", std::span<const std::int8_t>(flags));
-  h5::write_attribute(stable.get(), "flag_meanings", std::string("unstable stable"));
-  file.variable<double>("max_modulus", fp, each<double>(g, [](auto& x) { return x.eig.max_modulus; }),
-                        "largest eigenvalue modulus of the one-stride map", "1");
-  file.variable<double>("step_length", fp, each<double>(g, [](auto& x) { return x.step_length; }),
-                        "step length", "m");
-  file.variable<double>("step_time", fp, each<double>(g, [](auto& x) { return x.step_time; }),
-                        "time from VLO to VLO", "s");
-  file.variable<double>("speed", fp, each<double>(g, [](auto& x) { return x.speed; }),
-                        "mean forward speed, step length over step time", "m s-1");
-  file.variable<std::int32_t>("newton_iterations", fp,
-                              each<std::int32_t>(g, [](auto& x) { return x.iterations; }),
+  for (const GaitField& f : kGaitFields) {
+    file.variable<double>(f.name, kOnGait, column<double>(g, f.of), f.long_name, f.units);
+  }
+  const h5::Id stable = file.variable<std::int8_t>(
+      "stable", kOnGait, column<std::int8_t>(g, [](FixedPoint& x) { return x.stable; }),
+      "both eigenvalues inside the unit circle");
+  h5::write_flags(stable.get(), kStableFlags);
+  file.variable<std::int32_t>("newton_iterations", kOnGait,
+                              column<std::int32_t>(g, [](FixedPoint& x) { return x.iterations; }),
                               "Newton iterations");
-  file.variable<double>("residual", fp, each<double>(g, [](auto& x) { return x.residual; }),
-                        "max |P(z*) - z*| over (y [m], vy [m/s])");
   std::vector<double> re;
   std::vector<double> im;
   for (const FixedPoint& x : g) {
@@ -89,24 +130,75 @@ void write_fixed_points_file(const std::string& path, const FixedPointsReport& r
       im.push_back(v.imag());
     }
   }
-  file.variable<double>("eig_re", {"fixed_point", "eig"}, re, "eigenvalue of dP/dz, real part", "1");
-  file.variable<double>("eig_im", {"fixed_point", "eig"}, im, "eigenvalue of dP/dz, imaginary part", "1");
+  file.variable<double>("eig_re", kOnEig, re, "eigenvalue of dP/dz, real part", "1");
+  file.variable<double>("eig_im", kOnEig, im, "eigenvalue of dP/dz, imaginary part", "1");
 
-  const std::vector<std::string> cd{"candidate"};
-  std::vector<double> ce, ca, cy;
-  std::vector<std::int32_t> cg;
-  for (const Candidate& c : r.candidates) {
-    ce.push_back(c.energy);
-    ca.push_back(c.alpha);
-    cy.push_back(c.y0);
-    cg.push_back(c.gait);
+  for (const CandidateField& f : kCandidateFields) {
+    file.variable<double>(f.name, kOnCandidate, column<double>(r.candidates, f.of), f.long_name, f.units);
   }
-  file.variable<double>("candidate_energy", cd, ce, "energy of the configuration", "J");
-  file.variable<double>("candidate_alpha", cd, ca, "touchdown angle of the configuration", "rad");
-  file.variable<double>("candidate_y0", cd, cy, "initial height of the configuration", "m");
-  file.variable<std::int32_t>("candidate_fixed_point", cd, cg,
+  file.variable<std::int32_t>("candidate_fixed_point", kOnCandidate,
+                              column<std::int32_t>(r.candidates, [](Candidate& c) { return c.gait; }),
                               "fixed point Newton reached from the configuration (-1: none)");
   file.close();
+}
+
+FixedPointsFile read_fixed_points_file(const std::string& path) {
+  const h5::Reader file(path);
+  check_header(file, "fixed_points", kFixedPointsSchemaVersion);
+  FixedPointsFile f;
+  f.provenance = read_provenance(file);
+  FixedPointsReport& r = f.report;
+  r.mode = file.string_attribute("mode");
+  if (r.mode != "scan" && r.mode != "point")
+    throw Error(path + ": mode " + quote(r.mode) + " is not scan or point");
+  r.source = file.string_attribute("source");
+  r.rules = read_rules(file);
+  r.integrator = read_integrator(file);
+  r.model = read_model(file);
+  r.map_dt = file.double_attribute("map_dt");
+  if (const std::string problem = check_time_step(r.map_dt, "map dt"); !problem.empty()) {
+    throw Error(path + ": " + problem);
+  }
+  r.newton.difference_step = positive_attribute(file, "difference_step");
+  r.newton.tolerance = positive_attribute(file, "newton_tolerance");
+  r.wall_seconds = file.double_attribute("wall_seconds");
+
+  if (file.index_dimension("eig", 0) != 2) throw Error(path + ": eig is not the two eigenvalues");
+  const hsize_t n = file.index_dimension("fixed_point", 0);
+  r.gaits.resize(n);
+  for (const GaitField& field : kGaitFields) {
+    const std::vector<double> v = file.read<double>(field.name, {n});
+    for (hsize_t i = 0; i < n; ++i) field.of(r.gaits[i]) = v[i];
+  }
+  const std::vector<std::int8_t> stable = file.read_flags("stable", {n}, kStableFlags);
+  const std::vector<std::int32_t> iterations = file.read<std::int32_t>("newton_iterations", {n});
+  const std::vector<double> re = file.read<double>("eig_re", {n, 2});
+  const std::vector<double> im = file.read<double>("eig_im", {n, 2});
+  for (hsize_t i = 0; i < n; ++i) {
+    FixedPoint& g = r.gaits[i];
+    g.converged = true; // the file holds converged gaits only
+    g.status = Status::ok;
+    g.stable = stable[i] != 0;
+    g.iterations = iterations[i];
+    g.eig.ok = true;
+    g.eig.values = {std::complex<double>(re[2 * i], im[2 * i]),
+                    std::complex<double>(re[2 * i + 1], im[2 * i + 1])};
+  }
+
+  const hsize_t m = file.index_dimension("candidate", 0);
+  r.candidates.assign(m, Candidate{0.0, 0.0, 0.0, {-1, -1, -1}, -1});
+  for (const CandidateField& field : kCandidateFields) {
+    const std::vector<double> v = file.read<double>(field.name, {m});
+    for (hsize_t i = 0; i < m; ++i) field.of(r.candidates[i]) = v[i];
+  }
+  const std::vector<std::int32_t> gait = file.read<std::int32_t>("candidate_fixed_point", {m});
+  for (hsize_t i = 0; i < m; ++i) {
+    if (gait[i] < -1 || gait[i] >= static_cast<std::int64_t>(n)) {
+      throw Error(path + ": candidate_fixed_point holds " + std::to_string(gait[i]) + ", not a fixed point");
+    }
+    r.candidates[i].gait = gait[i];
+  }
+  return f;
 }
 
 std::string fixed_points_table(const FixedPointsReport& r) {

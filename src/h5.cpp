@@ -1,11 +1,20 @@
 #include "h5.hpp"
 
+#include <fcntl.h>
 #include <hdf5_hl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
-#include <filesystem>
+#include <array>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+#include <type_traits>
 
 #include <slipwalk/io/error.hpp>
+#include <slipwalk/io/output_file.hpp>
 
 namespace slipwalk::h5 {
 namespace {
@@ -15,6 +24,18 @@ struct SilenceHdf5 {
   SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 };
 const SilenceHdf5 silence_hdf5;
+
+/// The longest string attribute a reader accepts [bytes]: a configuration or a command line is
+/// a few kilobytes; this bounds what a hostile file can make us allocate.
+constexpr std::size_t kMaxStringAttribute = 4u << 20;
+
+/// The most a byte of stored data can expand to when read [bytes]: deflate's limit is 1032:1,
+/// shuffling does not change the size. A variable that claims more values than its storage
+/// could hold is refused before anything is allocated for it.
+constexpr hsize_t kMaxExpansion = 1100;
+
+/// Pieces in which close() writes the file, checking for an interrupt between them [bytes].
+constexpr std::size_t kWritePiece = 1u << 20;
 
 hid_t check(hid_t id, const std::string& what) {
   if (id < 0) throw Error("HDF5: could not " + what);
@@ -42,6 +63,170 @@ void write_attribute_raw(hid_t object, const std::string& name, hid_t type, hsiz
   check(H5Awrite(attribute.get(), type, data), "write attribute " + name);
 }
 
+/// A type's name for messages: float64, int8, string, ...
+std::string type_name(hid_t type) {
+  const std::string bits = std::to_string(8 * H5Tget_size(type));
+  switch (H5Tget_class(type)) {
+  case H5T_FLOAT: return "float" + bits;
+  case H5T_INTEGER: return (H5Tget_sign(type) == H5T_SGN_NONE ? "uint" : "int") + bits;
+  case H5T_STRING: return "string";
+  case H5T_COMPOUND: return "compound";
+  case H5T_ENUM: return "enum";
+  case H5T_ARRAY: return "array";
+  default: return "another type";
+  }
+}
+
+/// Whether a file's `type` is exactly what this build writes for T, in either byte order.
+template <class T>
+bool is_stored_as(hid_t type) {
+  if constexpr (std::is_same_v<T, double>) {
+    return H5Tequal(type, H5T_IEEE_F64LE) > 0 || H5Tequal(type, H5T_IEEE_F64BE) > 0;
+  } else if constexpr (std::is_same_v<T, std::int8_t>) {
+    return H5Tequal(type, H5T_STD_I8LE) > 0 || H5Tequal(type, H5T_STD_I8BE) > 0;
+  } else {
+    static_assert(std::is_same_v<T, std::int32_t>);
+    return H5Tequal(type, H5T_STD_I32LE) > 0 || H5Tequal(type, H5T_STD_I32BE) > 0;
+  }
+}
+
+template <class T>
+const char* stored_name() {
+  if constexpr (std::is_same_v<T, double>) return "float64";
+  if constexpr (std::is_same_v<T, std::int8_t>) return "int8";
+  return "int32";
+}
+
+/// An attribute of `object` that must hold one value; `where` names the object in messages.
+Id open_single_attribute(hid_t object, const std::string& name, const std::string& where) {
+  if (H5Aexists(object, name.c_str()) <= 0) throw Error(where + ": has no attribute " + name);
+  Id attribute(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose);
+  if (attribute.get() < 0) throw Error(where + ": cannot open attribute " + name);
+  const Id space(H5Aget_space(attribute.get()), H5Sclose);
+  if (space.get() < 0 || H5Sget_simple_extent_npoints(space.get()) != 1) {
+    throw Error(where + ": attribute " + name + " is not a single value");
+  }
+  return attribute;
+}
+
+std::string read_string_attribute(hid_t object, const std::string& name, const std::string& where) {
+  const Id attribute = open_single_attribute(object, name, where);
+  const Id type(H5Aget_type(attribute.get()), H5Tclose);
+  if (H5Tget_class(type.get()) != H5T_STRING) throw Error(where + ": attribute " + name + " is not a string");
+  const std::string cannot = where + ": cannot read attribute " + name;
+  Id memory(check(H5Tcopy(type.get()), "copy a string type"), H5Tclose);
+  if (H5Tis_variable_str(type.get()) > 0) {
+    char* text = nullptr;
+    if (H5Aread(attribute.get(), memory.get(), &text) < 0) throw Error(cannot);
+    const std::size_t length = text == nullptr ? 0 : strnlen(text, kMaxStringAttribute + 1);
+    const std::string value = length > kMaxStringAttribute ? std::string() : std::string(text, length);
+    H5free_memory(text);
+    if (length > kMaxStringAttribute) throw Error(where + ": attribute " + name + " is too long");
+    return value;
+  }
+  const std::size_t size = H5Tget_size(type.get());
+  if (size == 0 || size > kMaxStringAttribute) throw Error(where + ": attribute " + name + " is too long");
+  // Read with NUL padding whatever the file's padding: a NUL-terminated memory type of the
+  // same size would drop the last character of an exactly filled, NUL-padded string.
+  check(H5Tset_strpad(memory.get(), H5T_STR_NULLPAD), "pad a string type");
+  std::string value(size, '\0');
+  if (H5Aread(attribute.get(), memory.get(), value.data()) < 0) throw Error(cannot);
+  value.resize(std::min(value.find('\0'), value.size()));
+  if (H5Tget_strpad(type.get()) == H5T_STR_SPACEPAD) value.erase(value.find_last_not_of(' ') + 1);
+  return value;
+}
+
+/// Writes `size` bytes to `path` (created or truncated; a symbolic link there is refused), in
+/// pieces with an interrupt check between them, and syncs it to the disk.
+void write_file(const std::string& path, const char* bytes, std::size_t size) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0666);
+  if (fd < 0) throw Error("cannot create " + path + ": " + std::strerror(errno));
+  const auto fail = [&](const char* what) {
+    const int error = errno;
+    ::close(fd);
+    throw Error(std::string("cannot ") + what + " " + path + ": " + std::strerror(error));
+  };
+  std::size_t done = 0;
+  while (done < size) {
+    if (interrupted()) {
+      ::close(fd);
+      throw Interrupted();
+    }
+    const ssize_t n = ::write(fd, bytes + done, std::min(kWritePiece, size - done));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail("write");
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 && errno != EINVAL) fail("sync");
+  if (::close(fd) != 0) throw Error("cannot write " + path + ": " + std::strerror(errno));
+}
+
+} // namespace
+
+/// The memory of a file the core driver builds: the buffer it grows through image_realloc and
+/// hands back, at the file's close, to image_free, which keeps it for close() to write out.
+struct FileImage {
+  void* memory = nullptr;
+  std::size_t allocated = 0; // [bytes]
+};
+
+void FileImageDeleter::operator()(FileImage* image) const {
+  std::free(image->memory);
+  delete image;
+}
+
+namespace {
+
+using Image = FileImage;
+
+extern "C" void* image_malloc(std::size_t size, H5FD_file_image_op_t, void* udata) {
+  Image& image = *static_cast<Image*>(udata);
+  std::free(image.memory);
+  image.memory = std::malloc(size);
+  image.allocated = image.memory != nullptr ? size : 0;
+  return image.memory;
+}
+
+extern "C" void* image_memcpy(void* destination, const void* source, std::size_t size, H5FD_file_image_op_t,
+                              void*) {
+  return std::memcpy(destination, source, size);
+}
+
+extern "C" void* image_realloc(void* memory, std::size_t size, H5FD_file_image_op_t, void* udata) {
+  Image& image = *static_cast<Image*>(udata);
+  void* grown = std::realloc(memory, size);
+  if (grown == nullptr) return nullptr; // HDF5 reports it; `memory` is still ours
+  image.memory = grown;
+  image.allocated = size;
+  return grown;
+}
+
+extern "C" herr_t image_free(void* memory, H5FD_file_image_op_t op, void* udata) {
+  Image& image = *static_cast<Image*>(udata);
+  if (op == H5FD_FILE_IMAGE_OP_FILE_CLOSE && memory == image.memory) return 0; // kept for close()
+  if (memory == image.memory) image = {};
+  std::free(memory);
+  return 0;
+}
+
+// HDF5 copies the callbacks' data with the file access properties; ours is the Writer's Image.
+extern "C" void* image_udata_copy(void* udata) { return udata; }
+extern "C" herr_t image_udata_free(void*) { return 0; }
+
+/// The end of the file written in `image`'s superblock, which a file of ours has in version 2
+/// (the 1.8 format: libver bounds V18): 8 bytes of signature, 4 of versions, sizes and flags,
+/// then the base, extension and end-of-file addresses, 8 bytes each. 0 if it is not so.
+std::size_t end_of_file(const Image& image) {
+  const auto* bytes = static_cast<const unsigned char*>(image.memory);
+  if (bytes == nullptr || image.allocated < 48 || std::memcmp(bytes, "\x89HDF\r\n\x1a\n", 8) != 0 ||
+      (bytes[8] != 2 && bytes[8] != 3) || bytes[9] != 8) {
+    return 0;
+  }
+  std::uint64_t eof = 0;
+  for (int i = 7; i >= 0; --i) eof = eof << 8 | bytes[28 + i]; // little-endian
+  return eof <= image.allocated ? static_cast<std::size_t>(eof) : 0;
+}
+
 } // namespace
 
 Id& Id::operator=(Id&& o) noexcept {
@@ -54,9 +239,10 @@ Id& Id::operator=(Id&& o) noexcept {
   return *this;
 }
 
-void Id::reset() {
-  if (id_ >= 0 && close_ != nullptr) close_(id_);
+herr_t Id::close() {
+  const herr_t status = id_ >= 0 && close_ != nullptr ? close_(id_) : 0;
   id_ = -1;
+  return status;
 }
 
 void write_attribute(hid_t object, const std::string& name, const std::string& value) {
@@ -76,7 +262,12 @@ void write_attribute(hid_t object, const std::string& name, std::span<const std:
   write_attribute_raw(object, name, H5T_NATIVE_INT8, values.size(), values.data());
 }
 
-Writer::Writer(const std::string& path) : path_(path) {
+void write_flags(hid_t dataset, const Flags& flags) {
+  write_attribute(dataset, "flag_values", std::span<const std::int8_t>(flags.values));
+  write_attribute(dataset, "flag_meanings", flags.meanings);
+}
+
+Writer::Writer(std::string path) : image_(new FileImage), path_(std::move(path)) {
   // Creation order tracked, as netCDF-4 writes its own files: readers then list variables in
   // the order they were written.
   Id fcpl(check(H5Pcreate(H5P_FILE_CREATE), "create file properties"), H5Pclose);
@@ -84,8 +275,16 @@ Writer::Writer(const std::string& path) : path_(path) {
         "track creation order");
   Id fapl(check(H5Pcreate(H5P_FILE_ACCESS), "create file access properties"), H5Pclose);
   check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST), "set the file format");
-  file_ = Id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose);
-  check(file_.get(), "create " + path);
+  // In memory (the core driver, no backing store, its memory ours): close() writes it out.
+  check(H5Pset_fapl_core(fapl.get(), 4u << 20, 0), "keep the file in memory");
+  H5FD_file_image_callbacks_t callbacks{image_malloc,     image_memcpy,     image_realloc, image_free,
+                                        image_udata_copy, image_udata_free, image_.get()};
+  check(H5Pset_file_image_callbacks(fapl.get(), &callbacks), "keep the file's memory");
+  // close() closes the file at once, with any dataset a caller still holds: the image is then
+  // complete.
+  check(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG), "close the file with its objects");
+  file_ = Id(H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose);
+  check(file_.get(), "create " + path_);
 }
 
 std::vector<hsize_t> Writer::shape_of(const std::vector<std::string>& dims) const {
@@ -101,16 +300,18 @@ std::vector<hsize_t> Writer::shape_of(const std::vector<std::string>& dims) cons
   return shape;
 }
 
-Id Writer::create_dataset(const std::string& name, hid_t type, const std::vector<hsize_t>& shape) {
+Id Writer::create_dataset(const std::string& name, hid_t type, const std::vector<hsize_t>& shape,
+                          std::vector<hsize_t>& chunk) {
   Id space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose);
   check(space.get(), "create the dataspace of " + name);
   Id dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "create dataset properties"), H5Pclose);
   // Chunks of whole trailing dimensions, as many leading rows as fit in about 1 MiB. An empty
   // variable (no fixed points found, say) cannot be chunked: it stays contiguous.
+  chunk.clear();
   if (std::find(shape.begin(), shape.end(), hsize_t{0}) == shape.end()) {
     std::size_t row_bytes = H5Tget_size(type);
     for (std::size_t d = 1; d < shape.size(); ++d) row_bytes *= shape[d];
-    std::vector<hsize_t> chunk = shape;
+    chunk = shape;
     chunk[0] = std::clamp<hsize_t>((1u << 20) / row_bytes, 1, shape[0]);
     check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()), "chunk " + name);
     check(H5Pset_shuffle(dcpl.get()), "shuffle " + name);
@@ -125,8 +326,12 @@ Id Writer::create_dataset(const std::string& name, hid_t type, const std::vector
 template <class T>
 void Writer::dimension(const std::string& name, std::span<const T> values, const std::string& units,
                        const std::string& long_name) {
-  Id ds = create_dataset(name, native_type<T>(), {values.size()});
-  check(H5Dwrite(ds.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), "write " + name);
+  std::vector<hsize_t> chunk;
+  Id ds = create_dataset(name, native_type<T>(), {values.size()}, chunk);
+  if (!values.empty()) {
+    check(H5Dwrite(ds.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
+          "write " + name);
+  }
   check(H5DSset_scale(ds.get(), name.c_str()), "make " + name + " a dimension");
   if (!units.empty()) write_attribute(ds.get(), "units", units);
   write_attribute(ds.get(), "long_name", long_name);
@@ -139,8 +344,28 @@ Id Writer::variable(const std::string& name, const std::vector<std::string>& dim
   hsize_t count = 1;
   for (hsize_t n : shape) count *= n;
   if (count != data.size()) throw Error("internal: " + name + " has the wrong number of values");
-  Id ds = create_dataset(name, native_type<T>(), shape);
-  check(H5Dwrite(ds.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "write " + name);
+  std::vector<hsize_t> chunk;
+  Id ds = create_dataset(name, native_type<T>(), shape, chunk);
+  if (!chunk.empty()) {
+    // A chunk's rows at a time: compressing a large variable takes seconds.
+    const hsize_t row = count / shape[0];
+    const Id file_space(check(H5Dget_space(ds.get()), "get the dataspace of " + name), H5Sclose);
+    std::vector<hsize_t> start(shape.size(), 0);
+    std::vector<hsize_t> rows = shape;
+    for (hsize_t first = 0; first < shape[0]; first += chunk[0]) {
+      if (interrupted()) throw Interrupted();
+      start[0] = first;
+      rows[0] = std::min(chunk[0], shape[0] - first);
+      check(
+          H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, rows.data(), nullptr),
+          "select rows of " + name);
+      const hsize_t values = rows[0] * row;
+      const Id memory_space(check(H5Screate_simple(1, &values, nullptr), "create a dataspace"), H5Sclose);
+      check(H5Dwrite(ds.get(), native_type<T>(), memory_space.get(), file_space.get(), H5P_DEFAULT,
+                     data.data() + first * row),
+            "write " + name);
+    }
+  }
   for (unsigned i = 0; i < dims.size(); ++i) {
     Id scale(H5Dopen2(file_.get(), dims[i].c_str(), H5P_DEFAULT), H5Dclose);
     check(H5DSattach_scale(ds.get(), scale.get(), i), "attach " + dims[i] + " to " + name);
@@ -151,8 +376,11 @@ Id Writer::variable(const std::string& name, const std::vector<std::string>& dim
 }
 
 void Writer::close() {
-  if (file_.get() >= 0) check(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), "flush " + path_);
-  file_.reset();
+  if (file_.get() < 0) return;
+  check(file_.close(), "close " + path_);
+  const std::size_t size = end_of_file(*image_);
+  if (size == 0) throw Error("HDF5: could not find the end of " + path_ + " in its image");
+  write_file(path_, static_cast<const char*>(image_->memory), size);
 }
 
 template void Writer::dimension<double>(const std::string&, std::span<const double>, const std::string&,
@@ -169,9 +397,14 @@ template Id Writer::variable<std::int32_t>(const std::string&, const std::vector
                                            const std::string&);
 
 Reader::Reader(const std::string& path) : path_(path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw Error(path + ": no such file");
-  if (std::filesystem::is_directory(path, ec)) throw Error(path + ": is a directory, not a file");
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0) {
+    throw Error(path + (errno == ENOENT ? ": no such file"
+                                        : ": cannot be read: " + std::string(std::strerror(errno))));
+  }
+  if (S_ISDIR(info.st_mode)) throw Error(path + ": is a directory, not a file");
+  // A FIFO would block the open, a device would be read without end.
+  if (!S_ISREG(info.st_mode)) throw Error(path + ": is not a regular file");
   if (H5Fis_hdf5(path.c_str()) <= 0) throw Error(path + ": not an HDF5 file");
   file_ = Id(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (file_.get() < 0) throw Error(path + ": cannot be opened as HDF5 (truncated or damaged?)");
@@ -184,46 +417,55 @@ bool Reader::has(const std::string& name) const {
 bool Reader::has_attribute(const std::string& name) const { return H5Aexists(file_.get(), name.c_str()) > 0; }
 
 std::string Reader::string_attribute(const std::string& name) const {
-  Id attribute(H5Aopen(file_.get(), name.c_str(), H5P_DEFAULT), H5Aclose);
-  if (attribute.get() < 0) throw Error(path_ + ": has no attribute " + name);
-  Id type(H5Aget_type(attribute.get()), H5Tclose);
-  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0) {
-    throw Error(path_ + ": attribute " + name + " is not a fixed-length string");
-  }
-  std::string value(H5Tget_size(type.get()), '\0');
-  const Id memory = string_type(value.size());
-  if (H5Aread(attribute.get(), memory.get(), value.data()) < 0) {
-    throw Error(path_ + ": cannot read attribute " + name);
-  }
-  value.resize(value.find('\0') == std::string::npos ? value.size() : value.find('\0'));
-  return value;
+  return read_string_attribute(file_.get(), name, path_);
 }
 
 double Reader::double_attribute(const std::string& name) const {
-  Id attribute(H5Aopen(file_.get(), name.c_str(), H5P_DEFAULT), H5Aclose);
-  if (attribute.get() < 0) throw Error(path_ + ": has no attribute " + name);
+  const Id attribute = open_single_attribute(file_.get(), name, path_);
+  const Id type(H5Aget_type(attribute.get()), H5Tclose);
   double value = 0.0;
-  if (H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, &value) < 0) {
-    throw Error(path_ + ": attribute " + name + " is not a number");
+  // float32 widens exactly; anything wider than float64 would not.
+  if (H5Tget_class(type.get()) != H5T_FLOAT || H5Tget_size(type.get()) > sizeof(double) ||
+      H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, &value) < 0) {
+    throw Error(path_ + ": attribute " + name + " is not a floating-point number");
   }
   return value;
 }
 
 std::int64_t Reader::int_attribute(const std::string& name) const {
-  Id attribute(H5Aopen(file_.get(), name.c_str(), H5P_DEFAULT), H5Aclose);
-  if (attribute.get() < 0) throw Error(path_ + ": has no attribute " + name);
-  Id type(H5Aget_type(attribute.get()), H5Tclose);
+  const Id attribute = open_single_attribute(file_.get(), name, path_);
+  const Id type(H5Aget_type(attribute.get()), H5Tclose);
   std::int64_t value = 0;
-  if (H5Tget_class(type.get()) != H5T_INTEGER || H5Aread(attribute.get(), H5T_NATIVE_INT64, &value) < 0) {
+  // Every signed integer fits in int64; an unsigned one only below 64 bits.
+  const bool fits = H5Tget_class(type.get()) == H5T_INTEGER &&
+                    (H5Tget_sign(type.get()) != H5T_SGN_NONE || H5Tget_size(type.get()) < sizeof(value)) &&
+                    H5Tget_size(type.get()) <= sizeof(value);
+  if (!fits || H5Aread(attribute.get(), H5T_NATIVE_INT64, &value) < 0) {
     throw Error(path_ + ": attribute " + name + " is not an integer");
   }
   return value;
 }
 
-std::vector<hsize_t> Reader::shape(const std::string& name) const {
+Id Reader::open_dataset(const std::string& name) const {
   if (!has(name)) throw Error(path_ + ": has no variable " + name);
+  // Only the file's own data: an external or soft link, external storage or a virtual dataset
+  // would make us read another file (a FIFO, a device) that the user never named.
+  H5L_info_t link{};
+  if (H5Lget_info(file_.get(), name.c_str(), &link, H5P_DEFAULT) < 0 || link.type != H5L_TYPE_HARD) {
+    throw Error(path_ + ": " + name + " is a link, not a variable of this file");
+  }
   Id ds(H5Dopen2(file_.get(), name.c_str(), H5P_DEFAULT), H5Dclose);
   if (ds.get() < 0) throw Error(path_ + ": " + name + " is not a variable");
+  const Id dcpl(H5Dget_create_plist(ds.get()), H5Pclose);
+  const H5D_layout_t layout = H5Pget_layout(dcpl.get());
+  if (layout == H5D_VIRTUAL || layout < 0 || H5Pget_external_count(dcpl.get()) != 0) {
+    throw Error(path_ + ": " + name + " keeps its data outside this file");
+  }
+  return ds;
+}
+
+std::vector<hsize_t> Reader::shape(const std::string& name) const {
+  const Id ds = open_dataset(name);
   Id space(H5Dget_space(ds.get()), H5Sclose);
   const int rank = H5Sget_simple_extent_ndims(space.get());
   if (rank < 0) throw Error(path_ + ": cannot read the shape of " + name);
@@ -232,15 +474,80 @@ std::vector<hsize_t> Reader::shape(const std::string& name) const {
   return shape;
 }
 
+hsize_t Reader::index_dimension(const std::string& name, std::int32_t first) const {
+  const std::vector<hsize_t> s = shape(name);
+  if (s.size() != 1) throw Error(path_ + ": " + name + " is not one-dimensional");
+  const std::vector<std::int32_t> values = read<std::int32_t>(name, s);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (values[i] != first + static_cast<std::int64_t>(i)) {
+      throw Error(path_ + ": " + name + " is not numbered " + std::to_string(first) + ", " +
+                  std::to_string(first + 1) + ", ...");
+    }
+  }
+  return s[0];
+}
+
 template <class T>
 std::vector<T> Reader::read(const std::string& name, const std::vector<hsize_t>& expected) const {
-  if (shape(name) != expected) throw Error(path_ + ": " + name + " does not have the grid's shape");
+  if (shape(name) != expected) throw Error(path_ + ": " + name + " does not have the expected shape");
+  const Id ds = open_dataset(name);
+  const Id type(H5Dget_type(ds.get()), H5Tclose);
+  if (!is_stored_as<T>(type.get())) {
+    throw Error(path_ + ": " + name + " is " + type_name(type.get()) + ", not " + stored_name<T>());
+  }
   hsize_t count = 1;
   for (hsize_t n : expected) count *= n;
-  std::vector<T> values(count);
-  Id ds(H5Dopen2(file_.get(), name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (count == 0) return {};
+  // Storage that cannot hold the values the shape claims: a damaged or hostile file, which
+  // must not make us allocate what it does not have.
+  const hsize_t stored = H5Dget_storage_size(ds.get());
+  if (count / kMaxExpansion > stored / sizeof(T)) {
+    throw Error(path_ + ": " + name + " claims " + std::to_string(count) + " values but stores only " +
+                std::to_string(stored) + " bytes (truncated or damaged file?)");
+  }
+  std::vector<T> values;
+  try {
+    values.resize(count);
+  } catch (const std::bad_alloc&) {
+    throw Error(path_ + ": not enough memory for the " + std::to_string(count) + " values of " + name);
+  }
   if (H5Dread(ds.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) {
     throw Error(path_ + ": cannot read " + name + " (truncated or damaged file?)");
+  }
+  return values;
+}
+
+std::vector<std::int8_t> Reader::read_flags(const std::string& name, const std::vector<hsize_t>& expected,
+                                            const Flags& flags) const {
+  std::vector<std::int8_t> values = read<std::int8_t>(name, expected);
+  const Id ds = open_dataset(name);
+  const std::string where = path_ + ": " + name;
+  const auto different = [&] {
+    return Error(where + " has flags other than this build's (" + flags.meanings + ")");
+  };
+  if (H5Aexists(ds.get(), "flag_values") <= 0) throw Error(where + " has no flag_values");
+  {
+    const Id attribute(H5Aopen(ds.get(), "flag_values", H5P_DEFAULT), H5Aclose);
+    const Id type(H5Aget_type(attribute.get()), H5Tclose);
+    const Id space(H5Aget_space(attribute.get()), H5Sclose);
+    if (H5Tget_class(type.get()) != H5T_INTEGER ||
+        H5Sget_simple_extent_npoints(space.get()) != static_cast<hssize_t>(flags.values.size())) {
+      throw different();
+    }
+    std::vector<std::int64_t> stored(flags.values.size());
+    if (H5Aread(attribute.get(), H5T_NATIVE_INT64, stored.data()) < 0 ||
+        !std::equal(stored.begin(), stored.end(), flags.values.begin())) {
+      throw different();
+    }
+  }
+  if (read_string_attribute(ds.get(), "flag_meanings", where) != flags.meanings) throw different();
+  std::array<bool, 256> known{};
+  for (std::int8_t v : flags.values) known[static_cast<std::uint8_t>(v)] = true;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!known[static_cast<std::uint8_t>(values[i])]) {
+      throw Error(where + " holds " + std::to_string(values[i]) + " at index " + std::to_string(i) +
+                  ", which is not one of its flag_values (" + flags.meanings + ")");
+    }
   }
   return values;
 }

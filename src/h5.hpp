@@ -3,10 +3,22 @@
 /// A thin RAII layer over the HDF5 C API for files laid out as netCDF-4 readers expect:
 /// named dimensions as dimension scales, variables attached to them, CF attributes.
 /// Every failure throws slipwalk::Error naming the object and the file.
+///
+/// Reading is strict, as files come from anywhere: a variable must have the type this build
+/// writes (int8 is not float64, float64 is not int8: nothing is converted), the shape the reader
+/// expects, and storage that can hold its values; an enumeration (CF flags) must carry our
+/// `flag_values` and only those values; an attribute must be a single value. Strings are read
+/// whatever their padding (h5py pads with NULs, we terminate) or length (fixed or variable).
+///
+/// Writing builds the file in memory and writes it out in close(): HDF5 itself never meets a
+/// full disk (HDF5 1.10 cannot close a file whose flush failed, and crashes at exit: its
+/// exit handler closes the file again), so a write error is ours to report, and an interrupt
+/// stops the write between pieces of the file.
 #include <hdf5.h>
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -25,7 +37,10 @@ class Id {
   ~Id() { reset(); }
 
   hid_t get() const { return id_; }
-  void reset();
+  /// Closes the identifier (if any) and forgets it, whether or not the close succeeds: HDF5's
+  /// status of the close.
+  herr_t close();
+  void reset() { close(); }
 
  private:
   hid_t id_ = -1;
@@ -59,26 +74,45 @@ void write_attribute(hid_t object, const std::string& name, double value);
 void write_attribute(hid_t object, const std::string& name, std::int64_t value);
 void write_attribute(hid_t object, const std::string& name, std::span<const std::int8_t> values);
 
-/// CF `flag_values` and `flag_meanings` on `dataset` for an int8 enumeration: every value of
-/// `all` and its `name`, space-separated.
-template <class Enum, std::size_t N, class Name>
-void write_flags(hid_t dataset, const std::array<Enum, N>& all, Name name) {
+/// The values of an int8 enumeration as CF writes them: `flag_values`, and `flag_meanings`, the
+/// name of each, space-separated.
+struct Flags {
   std::vector<std::int8_t> values;
   std::string meanings;
+};
+
+template <class Enum, std::size_t N, class Name>
+Flags flags_of(const std::array<Enum, N>& all, Name name) {
+  Flags f;
   for (Enum e : all) {
-    values.push_back(static_cast<std::int8_t>(e));
-    if (!meanings.empty()) meanings += ' ';
-    meanings += name(e);
+    f.values.push_back(static_cast<std::int8_t>(e));
+    if (!f.meanings.empty()) f.meanings += ' ';
+    f.meanings += name(e);
   }
-  write_attribute(dataset, "flag_values", std::span<const std::int8_t>(values));
-  write_attribute(dataset, "flag_meanings", meanings);
+  return f;
 }
+
+/// CF `flag_values` and `flag_meanings` on `dataset`.
+void write_flags(hid_t dataset, const Flags& flags);
+
+/// write_flags of the enumeration whose values are `all` and names `name`.
+template <class Enum, std::size_t N, class Name>
+void write_flags(hid_t dataset, const std::array<Enum, N>& all, Name name) {
+  write_flags(dataset, flags_of(all, name));
+}
+
+/// The memory of a file being written (see h5.cpp).
+struct FileImage;
+struct FileImageDeleter {
+  void operator()(FileImage* image) const;
+};
 
 /// A file being written: dimensions first, then variables on them.
 class Writer {
  public:
-  /// Creates `path`, replacing anything there: callers write to a temporary name.
-  explicit Writer(const std::string& path);
+  /// A file that close() writes to `path`, replacing anything there: callers write to a
+  /// temporary name (PendingOutput).
+  explicit Writer(std::string path);
 
   /// A dimension with a coordinate variable of the same name.
   template <class T>
@@ -86,7 +120,8 @@ class Writer {
                  const std::string& long_name);
 
   /// A variable on `dims` (each declared by dimension()), row-major data; returns the dataset so
-  /// the caller can add attributes. Chunked and deflate-compressed.
+  /// the caller can add attributes. Chunked and deflate-compressed, and written a chunk at a
+  /// time, so that an interrupt stops it (Interrupted) without waiting for the rest.
   template <class T>
   Id variable(const std::string& name, const std::vector<std::string>& dims, std::span<const T> data,
               const std::string& long_name, const std::string& units = "");
@@ -94,37 +129,66 @@ class Writer {
   hid_t root() const { return file_.get(); }
   const std::string& path() const { return path_; }
 
-  /// Flushes and closes; afterwards the file is complete on disk.
+  /// Writes the file to `path` and syncs it; throws Error (a full disk, say) or Interrupted,
+  /// and the file at `path` is then incomplete: the caller removes it.
   void close();
 
  private:
-  Id create_dataset(const std::string& name, hid_t type, const std::vector<hsize_t>& shape);
+  Id create_dataset(const std::string& name, hid_t type, const std::vector<hsize_t>& shape,
+                    std::vector<hsize_t>& chunk);
   std::vector<hsize_t> shape_of(const std::vector<std::string>& dims) const;
 
+  /// The file's memory, which the core driver allocates through us and leaves to us at its
+  /// close, complete (H5Fget_file_image of the open file gives a superblock whose checksum
+  /// does not match: HDF5 1.10 clears its status flags after checksumming it).
+  std::unique_ptr<FileImage, FileImageDeleter> image_;
   std::string path_;
   Id file_;
 };
 
-/// A file being read. Reading an absent or ill-shaped variable throws.
+/// A file being read. Reading an absent, ill-typed or ill-shaped variable throws.
 class Reader {
  public:
-  /// Opens `path`; throws if it does not exist or is not an HDF5 file.
+  /// Opens `path`; throws if it does not exist, is not a regular file or is not an HDF5 file.
   explicit Reader(const std::string& path);
 
   bool has(const std::string& name) const;
   bool has_attribute(const std::string& name) const;
+  /// Root attributes: a string (fixed or variable length, any padding, at most 4 MiB), a
+  /// floating-point number, a signed integer.
   std::string string_attribute(const std::string& name) const;
   double double_attribute(const std::string& name) const;
   std::int64_t int_attribute(const std::string& name) const;
   std::vector<hsize_t> shape(const std::string& name) const;
+  /// The length of the dimension `name`, whose coordinate must be the int32 indices first,
+  /// first + 1, ... (read, so that its length is backed by storage before anything is sized
+  /// by it).
+  hsize_t index_dimension(const std::string& name, std::int32_t first) const;
 
-  /// The whole variable `name`, which must have `expected` shape.
+  /// The whole variable `name`, which must be stored as T and have `expected` shape.
   template <class T>
   std::vector<T> read(const std::string& name, const std::vector<hsize_t>& expected) const;
+
+  /// The int8 enumeration `name` of `expected` shape, whose `flag_values` and `flag_meanings`
+  /// must be `flags` and whose every value one of them.
+  std::vector<std::int8_t> read_flags(const std::string& name, const std::vector<hsize_t>& expected,
+                                      const Flags& flags) const;
+
+  /// read_flags as the enumeration itself, `all` its values and `name` their names.
+  template <class Enum, std::size_t N, class Name>
+  std::vector<Enum> read_enum(const std::string& variable, const std::vector<hsize_t>& expected,
+                              const std::array<Enum, N>& all, Name name) const {
+    const std::vector<std::int8_t> raw = read_flags(variable, expected, flags_of(all, name));
+    std::vector<Enum> values(raw.size());
+    for (std::size_t i = 0; i < raw.size(); ++i) values[i] = static_cast<Enum>(raw[i]);
+    return values;
+  }
 
   const std::string& path() const { return path_; }
 
  private:
+  Id open_dataset(const std::string& name) const;
+
   std::string path_;
   Id file_;
 };

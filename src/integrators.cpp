@@ -1,7 +1,10 @@
 #include <slipwalk/io/integrators.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+
+#include <slipwalk/limits.hpp>
 
 #include <slipwalk/io/error.hpp>
 
@@ -9,18 +12,56 @@ namespace slipwalk {
 
 bool cvode_built() { return SLIPWALK_WITH_CVODE != 0; }
 
-std::string validate(const Integrator& integrator) {
+std::string validate_record(const Integrator& integrator) {
   if (integrator.name == "rk4") return {};
-  if (integrator.name != "cvode") return "unknown integrator '" + integrator.name + "' (choose rk4 or cvode)";
-  if (!cvode_built()) {
+  if (integrator.name != "cvode")
+    return "unknown integrator " + quote(integrator.name) + " (choose rk4 or cvode)";
+  const CvodeOptions& o = integrator.cvode;
+  // Below 1e-15 CVODE cannot keep its error (it fails every run at once); above 1e-2 it is no
+  // cross-check. A step cap below kMinTimeStep would make every run endless.
+  if (std::string problem = check_range(o.relative_tolerance, 1e-15, 1e-2, "rtol", ""); !problem.empty())
+    return problem;
+  if (std::string problem = check_range(o.absolute_tolerance, 1e-300, 1.0, "atol", "[m, m/s]");
+      !problem.empty())
+    return problem;
+  if (o.max_step != 0.0) {
+    if (std::string problem = check_range(o.max_step, kMinTimeStep, 1.0, "max step", "s (or 0 for none)");
+        !problem.empty())
+      return problem;
+  }
+  return {};
+}
+
+std::string validate(const Integrator& integrator) {
+  if (std::string problem = validate_record(integrator); !problem.empty()) return problem;
+  if (integrator.name == "cvode" && !cvode_built()) {
     return "this build has no CVODE (install SUNDIALS and configure with -DSLIPWALK_WITH_CVODE=ON)";
   }
-  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
-  const CvodeOptions& o = integrator.cvode;
-  if (!positive(o.relative_tolerance)) return "rtol must be positive and finite";
-  if (!positive(o.absolute_tolerance)) return "atol must be positive and finite";
-  if (!(o.max_step == 0.0 || positive(o.max_step)))
-    return "max step must be positive and finite, or 0 for none";
+  return {};
+}
+
+double map_accuracy(const Integrator& integrator, double map_dt) {
+  // Measured at the seed's example gait: the RK4 map's rounding noise grows as the square root
+  // of its steps, about 1e-16 sqrt(1 s / dt); CVODE's stays near 1e-12 at any tighter tolerance.
+  if (integrator.name == "cvode") return std::max(1e-2 * integrator.cvode.relative_tolerance, 1e-12);
+  return 1e-16 * std::sqrt(1.0 / map_dt);
+}
+
+std::string validate_difference_step(const Integrator& integrator, double map_dt, double h) {
+  // The eigenvalues' error is about the map's noise over h: 1e5 times the noise keeps it near
+  // 1e-5. Above 1e-3 the differences span more than the map's curvature allows (1e-2: 0.4).
+  const double least = 1e5 * map_accuracy(integrator, map_dt);
+  char text[240];
+  if (std::string problem = check_range(h, least, 1e-3, "difference step", "[m, m/s]"); !problem.empty()) {
+    if (h > 0.0 && std::isfinite(h) && h < least) {
+      std::snprintf(text, sizeof text,
+                    "difference step %g is below %.2g, 1e5 times the accuracy of the stride map by %s: its "
+                    "differences would be rounding noise",
+                    h, least, describe(integrator, map_dt).c_str());
+      return text;
+    }
+    return problem;
+  }
   return {};
 }
 
@@ -49,25 +90,26 @@ bool run_scan(const Integrator& integrator, const ScanSpec& spec, std::int64_t b
 }
 
 ScanFixedPoints fixed_points_from_scan(const Integrator& integrator, const ScanSpec& spec,
-                                       const ScanResults& results, double map_dt,
-                                       const NewtonOptions& newton) {
+                                       const ScanResults& results, double map_dt, const NewtonOptions& newton,
+                                       const StopRequest& stop) {
   if (const std::string problem = validate(integrator); !problem.empty()) throw Error(problem);
 #if SLIPWALK_WITH_CVODE
   if (integrator.name == "cvode") {
-    return fixed_points_from_scan(spec, results, map_dt, newton, {}, CvodeWalkers{integrator.cvode});
+    return fixed_points_from_scan(spec, results, map_dt, newton, {}, CvodeWalkers{integrator.cvode}, stop);
   }
 #endif
-  return fixed_points_from_scan(spec, results, map_dt, newton, {}, Rk4Walkers{});
+  return fixed_points_from_scan(spec, results, map_dt, newton, {}, Rk4Walkers{}, stop);
 }
 
 std::vector<FixedPoint> fixed_points_at(const Integrator& integrator, const WalkSettings& map, double energy,
-                                        const PointSearch& search, const NewtonOptions& newton) {
+                                        const PointSearch& search, const NewtonOptions& newton,
+                                        const StopRequest& stop) {
   if (const std::string problem = validate(integrator); !problem.empty()) throw Error(problem);
 #if SLIPWALK_WITH_CVODE
   if (integrator.name == "cvode")
-    return fixed_points_at(map, energy, search, newton, CvodeWalkers{integrator.cvode});
+    return fixed_points_at(map, energy, search, newton, CvodeWalkers{integrator.cvode}, stop);
 #endif
-  return fixed_points_at(map, energy, search, newton, Rk4Walkers{});
+  return fixed_points_at(map, energy, search, newton, Rk4Walkers{}, stop);
 }
 
 } // namespace slipwalk

@@ -23,7 +23,16 @@ std::string difference_in_kind(const ScanSpec& a, const ScanSpec& b) {
   return {};
 }
 
-int status_row(Status s) { return static_cast<int>(s) + 1; } // kFileStatuses starts at not_run = -1
+/// The row of `s` in ScanComparison::statuses (kFileStatuses starts at not_run = -1); throws
+/// for a status no scan file holds, which a hand-made ScanFile may have.
+std::size_t status_row(Status s, std::int64_t n, const char* scan) {
+  const int row = static_cast<int>(s) + 1;
+  if (row < 0 || row >= static_cast<int>(kFileStatuses.size())) {
+    throw Error("configuration " + std::to_string(n) + " of scan " + scan + " has status " +
+                std::to_string(static_cast<int>(s)) + ", which no scan file holds");
+  }
+  return static_cast<std::size_t>(row);
+}
 
 /// Takes record entries [first, last] of configuration n into `largest`.
 void compare_records(const std::vector<double>& a, const std::vector<double>& b, std::int64_t n,
@@ -62,7 +71,7 @@ ScanComparison compare_scans(const ScanFile& a, const ScanFile& b) {
   ScanComparison c;
   c.configurations = ra.size;
   for (std::int64_t n = 0; n < ra.size; ++n) {
-    ++c.statuses[status_row(ra.status[n])][status_row(rb.status[n])];
+    ++c.statuses[status_row(ra.status[n], n, "A")][status_row(rb.status[n], n, "B")];
     if (ra.status[n] != rb.status[n]) ++c.status_differs;
     if (ra.status[n] != Status::ok || rb.status[n] != Status::ok) continue;
     ++c.both_completed;

@@ -130,11 +130,7 @@ ScanFile read_scan_file(const std::string& path) {
   if (const std::string problem = validate(run.spec); !problem.empty()) {
     throw Error(path + ": its configuration is invalid: " + problem);
   }
-  run.integrator.name = file.string_attribute("integrator");
-  if (run.integrator.name == "cvode") {
-    run.integrator.cvode = {file.double_attribute("rtol"), file.double_attribute("atol"),
-                            file.double_attribute("max_step")};
-  }
+  run.integrator = read_integrator(file);
   run.begin = file.int_attribute("index_begin");
   run.end = file.int_attribute("index_end");
   run.threads = static_cast<int>(file.int_attribute("threads"));
@@ -151,10 +147,7 @@ ScanFile read_scan_file(const std::string& path) {
   const int strides = run.spec.strides;
   ScanResults r(run.spec);
   const auto statuses = [&](const std::string& name) {
-    const std::vector<std::int8_t> raw = file.read<std::int8_t>(name, grid);
-    std::vector<Status> s(raw.size());
-    for (std::size_t n = 0; n < raw.size(); ++n) s[n] = static_cast<Status>(raw[n]);
-    return s;
+    return file.read_enum(name, grid, kFileStatuses, status_name);
   };
   r.status = statuses("status");
   r.strides_completed = file.read<std::int8_t>("strides", grid);

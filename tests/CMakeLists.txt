@@ -6,15 +6,19 @@ target_link_libraries(slipwalk_catch_main PUBLIC Catch2::Catch2)
 
 # One executable per folder; every TEST_CASE becomes a ctest test named after it.
 function(slipwalk_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:slipwalk_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 slipwalk::core ${ARG_LIBRARIES})
   slipwalk_target_flags(${name})
-  catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+  if(ARG_PROPERTIES)
+    catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES ${ARG_PROPERTIES})
+  else()
+    catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+  endif()
 endfunction()
 
 slipwalk_test(unit_tests SOURCES unit/grid.cpp unit/walker.cpp unit/config.cpp unit/trajectory.cpp
-                           unit/scan_compare.cpp LIBRARIES slipwalk_io)
+                           unit/scan_compare.cpp unit/files.cpp unit/input_files.cpp LIBRARIES slipwalk_h5)
 slipwalk_test(numeric_tests SOURCES numeric/rk4_order.cpp numeric/event_location.cpp numeric/energy.cpp
                              numeric/stride_map.cpp)
 
@@ -27,13 +31,17 @@ target_link_libraries(make_regression_reference PRIVATE slipwalk::core)
 slipwalk_target_flags(make_regression_reference)
 
 slipwalk_test(app_tests SOURCES apps/scan_grid_app.cpp apps/find_fixed_points_app.cpp apps/walk_app.cpp
-                          apps/compare_scans_app.cpp LIBRARIES slipwalk_h5)
-target_compile_definitions(app_tests PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE:scan_grid>"
+                          apps/compare_scans_app.cpp apps/hardening_app.cpp LIBRARIES slipwalk_h5)
+# On a full disk (a tmpfs it mounts, as root): exit code 77, "skipped", where it cannot mount one.
+slipwalk_test(full_disk_tests SOURCES apps/full_disk.cpp PROPERTIES SKIP_RETURN_CODE 77)
+foreach(test app_tests full_disk_tests)
+  target_compile_definitions(${test} PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE:scan_grid>"
                                              SLIPWALK_FIND_FIXED_POINTS="$<TARGET_FILE:find_fixed_points>"
                                              SLIPWALK_WALK="$<TARGET_FILE:walk>"
                                              SLIPWALK_COMPARE_SCANS="$<TARGET_FILE:compare_scans>"
                                              SLIPWALK_WITH_CVODE=$<BOOL:${SLIPWALK_WITH_CVODE}>)
-add_dependencies(app_tests scan_grid find_fixed_points walk compare_scans)
+  add_dependencies(${test} scan_grid find_fixed_points walk compare_scans)
+endforeach()
 
 # The CVODE cross-check, where built.
 if(SLIPWALK_WITH_CVODE)
@@ -52,3 +60,9 @@ foreach(group ScanPlots StatusPlots WalkPlots FixedPointPlots BadInput)
   set_tests_properties("plots: ${group}" PROPERTIES ENVIRONMENT
     "SLIPWALK_SCAN_GRID=$<TARGET_FILE:scan_grid>;SLIPWALK_FIND_FIXED_POINTS=$<TARGET_FILE:find_fixed_points>;SLIPWALK_WALK=$<TARGET_FILE:walk>;SLIPWALK_PLOT=${PROJECT_SOURCE_DIR}/apps/slipwalk_plot.py;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/matplotlib")
 endforeach()
+
+# libFuzzer targets (tests/fuzz): clang, with the sanitizers and coverage in CMAKE_CXX_FLAGS.
+option(SLIPWALK_FUZZ "Build the libFuzzer targets (clang; see tests/fuzz/CMakeLists.txt)" OFF)
+if(SLIPWALK_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -10,10 +10,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <numbers>
 #include <string>
 #include <vector>
 
+#include <slipwalk/limits.hpp>
 #include <slipwalk/scan.hpp>
 #include <slipwalk/stride_map.hpp>
 
@@ -43,16 +45,21 @@ inline bool same_gait(const FixedPoint& a, const FixedPoint& b) {
          std::fabs(a.z.vy - b.z.vy) < kSameGait;
 }
 
+/// Asked from any thread between starts; once it returns true, the searches skip what is left
+/// (the caller discards their partial result). Empty: never.
+using StopRequest = std::function<bool()>;
+
 /// Refines each start (in parallel, OpenMP) and returns for each the index of its gait in
 /// `gaits` (appended in start order, so the result is the same for any thread count), or -1.
 template <class Walkers, class SettingsOf>
 std::vector<int> refine_and_merge(const std::vector<VloState>& starts, const std::vector<double>& energies,
                                   SettingsOf settings_of, const NewtonOptions& newton, const Walkers& walkers,
-                                  std::vector<FixedPoint>& gaits) {
+                                  std::vector<FixedPoint>& gaits, const StopRequest& stop = {}) {
   const auto n = static_cast<std::int64_t>(starts.size());
   std::vector<FixedPoint> refined(n);
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t i = 0; i < n; ++i) {
+    if (stop && stop()) continue;
     refined[i] = refine_fixed_point(settings_of(i), energies[i], starts[i], newton, walkers);
   }
   std::vector<int> which(n, -1);
@@ -78,7 +85,7 @@ struct ScanFixedPoints {
 template <class Walkers = Rk4Walkers>
 ScanFixedPoints fixed_points_from_scan(const ScanSpec& spec, const ScanResults& r, double map_dt,
                                        const NewtonOptions& newton = {}, const SeedCriterion& c = {},
-                                       const Walkers& walkers = {}) {
+                                       const Walkers& walkers = {}, const StopRequest& stop = {}) {
   ScanFixedPoints out;
   for (std::int64_t n = 0; n < r.size; ++n) {
     if (meets_seed_criterion(r, n, c)) out.candidates.push_back(n);
@@ -95,7 +102,7 @@ ScanFixedPoints fixed_points_from_scan(const ScanSpec& spec, const ScanResults& 
   const auto settings_of = [&](std::int64_t i) {
     return WalkSettings{spec.model, alphas[i], spec.rules, map_dt, spec.max_stride_time, {}};
   };
-  out.candidate_gait = refine_and_merge(starts, energies, settings_of, newton, walkers, out.gaits);
+  out.candidate_gait = refine_and_merge(starts, energies, settings_of, newton, walkers, out.gaits, stop);
   return out;
 }
 
@@ -130,7 +137,7 @@ inline std::string validate_point_search(const WalkSettings& map, double energy,
     return "energy " + std::to_string(energy) + " J is below the potential energy of every VLO height in " +
            "[l0 sin(alpha), l0] (at least " + std::to_string(least) + " J)";
   }
-  if (!positive(map.dt)) return "map dt must be positive and finite";
+  if (std::string problem = check_time_step(map.dt, "map dt"); !problem.empty()) return problem;
   if (!positive(newton.difference_step)) return "difference step must be positive and finite";
   if (!positive(newton.tolerance)) return "tolerance must be positive and finite";
   return {};
@@ -140,7 +147,7 @@ inline std::string validate_point_search(const WalkSettings& map, double energy,
 template <class Walkers = Rk4Walkers>
 std::vector<FixedPoint> fixed_points_at(const WalkSettings& settings, double energy,
                                         const PointSearch& search = {}, const NewtonOptions& newton = {},
-                                        const Walkers& walkers = {}) {
+                                        const Walkers& walkers = {}, const StopRequest& stop = {}) {
   const double l0 = settings.model.leg_length;
   const double low = l0 * std::sin(settings.touchdown_angle);
   std::vector<VloState> starts;
@@ -153,7 +160,7 @@ std::vector<FixedPoint> fixed_points_at(const WalkSettings& settings, double ene
 #pragma omp parallel for schedule(dynamic, 4)
   for (int i = 0; i < n; ++i) {
     ys[i] = low + (i + 0.5) * (l0 - low) / n;
-    ps[i] = stride(settings, energy, {ys[i], 0.0}, walkers);
+    if (!(stop && stop())) ps[i] = stride(settings, energy, {ys[i], 0.0}, walkers);
   }
   for (int i = 0; i + 1 < n; ++i) {
     if (ps[i].status != Status::ok || ps[i + 1].status != Status::ok) continue;
@@ -184,7 +191,7 @@ std::vector<FixedPoint> fixed_points_at(const WalkSettings& settings, double ene
   std::vector<FixedPoint> gaits;
   const std::vector<double> energies(starts.size(), energy);
   refine_and_merge(
-      starts, energies, [&](std::int64_t) { return settings; }, newton, walkers, gaits);
+      starts, energies, [&](std::int64_t) { return settings; }, newton, walkers, gaits, stop);
   std::sort(gaits.begin(), gaits.end(),
             [](const FixedPoint& a, const FixedPoint& b) { return a.z.y < b.z.y; });
   return gaits;

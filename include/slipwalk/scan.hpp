@@ -21,6 +21,7 @@
 #endif
 
 #include <slipwalk/grid.hpp>
+#include <slipwalk/limits.hpp>
 #include <slipwalk/lockstep.hpp>
 #include <slipwalk/walker.hpp>
 
@@ -43,7 +44,6 @@ struct ScanSpec {
 
 /// A problem with the spec in one line, or an empty string when it is valid.
 inline std::string validate(const ScanSpec& s) {
-  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
   const auto axis = [](const Axis& a, const char* name) -> std::string {
     if (!std::isfinite(a.min) || !std::isfinite(a.max)) return std::string(name) + " range is not finite";
     if (a.count <= 0) return std::string(name) + " count must be positive, got " + std::to_string(a.count);
@@ -61,9 +61,10 @@ inline std::string validate(const ScanSpec& s) {
   if (s.grid.y0_fraction.min < 0.0 || s.grid.y0_fraction.max > 1.0) {
     return "y0 fractions must lie in [0, 1] (of the interval [l0 sin(alpha), l0])";
   }
-  if (!positive(s.dt)) return "dt must be positive and finite";
-  if (!positive(s.survival_dt)) return "survival dt must be positive and finite";
-  if (!positive(s.max_stride_time)) return "max stride time must be positive and finite";
+  for (const auto& [dt, name] : {std::pair{s.dt, "dt"}, std::pair{s.survival_dt, "survival dt"}}) {
+    if (std::string problem = check_time_step(dt, name); !problem.empty()) return problem;
+  }
+  if (std::string problem = check_stride_time(s.max_stride_time); !problem.empty()) return problem;
   if (s.strides < 1 || s.strides > 100) return "strides must be between 1 and 100";
   if (s.survival_steps < 0 || s.survival_steps > 100) return "survival steps must be between 0 and 100";
   return {};

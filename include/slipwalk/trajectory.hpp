@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include <slipwalk/limits.hpp>
 #include <slipwalk/model.hpp>
 #include <slipwalk/walker.hpp>
 
@@ -27,6 +28,10 @@ namespace slipwalk {
 /// Touchdowns one walk may take at most: a bound on its memory (a trajectory keeps about a
 /// thousand samples a step at the default dt).
 inline constexpr int kMaxWalkSteps = 10000;
+
+/// The most memory a walk's trajectory samples may take [bytes]; with its file's columns and
+/// compression, writing it needs about three times this.
+inline constexpr std::int64_t kMaxTrajectoryBytes = std::int64_t{512} << 20;
 
 /// A single walk: the model, the configuration, its start state and how far to go. The
 /// defaults are the seed's stable example gait at the seed's dt for single walks.
@@ -49,7 +54,6 @@ struct WalkSpec {
 /// at least pay for the start state: its potential energy (gravity and the vertical leg's
 /// spring) and the kinetic energy of vy.
 inline std::string validate(const WalkSpec& s) {
-  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
   const auto number = [](double v) {
     char text[32];
     std::snprintf(text, sizeof text, "%.6g", v);
@@ -69,8 +73,8 @@ inline std::string validate(const WalkSpec& s) {
     return "energy " + number(s.energy) + " J is below the " + number(needed) + " J the start needs" +
            (s.start.vy == 0.0 ? " (its potential energy)" : " (its potential energy and m vy^2 / 2)");
   }
-  if (!positive(s.dt)) return "dt must be positive and finite";
-  if (!positive(s.max_stride_time)) return "max stride time must be positive and finite";
+  if (std::string problem = check_time_step(s.dt, "dt"); !problem.empty()) return problem;
+  if (std::string problem = check_stride_time(s.max_stride_time); !problem.empty()) return problem;
   if (s.steps < 1 || s.steps > kMaxWalkSteps) {
     return "steps must be between 1 and " + std::to_string(kMaxWalkSteps);
   }
@@ -94,6 +98,33 @@ struct TrajectoryEvent {
   int leg;             ///< 1 or 2: the leg of `event.toe`
   double energy_error; ///< (E - E0) / E0 at the event, with the contacts after its reset
 };
+
+/// The most samples a walk of `spec` (validated) can record. Between two VLOs there is one
+/// touchdown and at most max_stride_time (and the step that passes it), so the walk lasts at
+/// most `steps` such intervals; a sample is kept every `sample_every` RK4 steps, and after each
+/// of the three events of an interval.
+inline std::int64_t max_samples(const WalkSpec& s, int sample_every) {
+  const double rk4_steps = s.steps * std::ceil(s.max_stride_time / s.dt + 1.0);
+  return static_cast<std::int64_t>(std::ceil(rk4_steps / sample_every)) + 3 * std::int64_t{s.steps} + 3;
+}
+
+/// A problem with recording the trajectory of `spec` (validated) within kMaxTrajectoryBytes,
+/// to be checked before the walk, or an empty string.
+inline std::string check_trajectory_memory(const WalkSpec& s) {
+  const auto bytes = [&](int every) { return double(max_samples(s, every)) * sizeof(TrajectorySample); };
+  if (bytes(s.sample_every) <= double(kMaxTrajectoryBytes)) return {};
+  int every = s.sample_every;
+  while (every < (1 << 30) && bytes(every) > double(kMaxTrajectoryBytes)) every *= 2;
+  char text[400];
+  std::snprintf(
+      text, sizeof text,
+      "the trajectory may need %.3g GiB (%d steps of up to the max stride time, %g s, at dt %g s, a "
+      "sample every %d steps): more than the %lld MiB a walk may keep; sample every %d steps, walk "
+      "fewer steps or lower the max stride time",
+      bytes(s.sample_every) / double(1 << 30), s.steps, s.max_stride_time, s.dt, s.sample_every,
+      static_cast<long long>(kMaxTrajectoryBytes >> 20), every);
+  return text;
+}
 
 /// Everything one walk gives.
 struct WalkResult {

@@ -87,3 +87,15 @@ TEST_CASE("compare_scans refuses scans of different configurations", "[unit][com
   b.run.spec.rules = Rules::seed; // another rule set on the same grid is a fair comparison
   CHECK_NOTHROW(compare_scans(a, b));
 }
+
+TEST_CASE("compare_scans refuses a status no scan file holds instead of counting out of bounds",
+          "[unit][compare][bad-input]") {
+  const ScanFile a = small_scan();
+  for (const int status : {100, 9, -2}) {
+    ScanFile b = a;
+    b.results.status[3] = static_cast<Status>(status);
+    CHECK_THROWS_WITH(compare_scans(a, b), "configuration 3 of scan B has status " + std::to_string(status) +
+                                               ", which no scan file holds");
+    CHECK_THROWS_WITH(compare_scans(b, a), Catch::Contains("of scan A has status"));
+  }
+}

@@ -22,9 +22,21 @@ struct Integrator {
 /// Whether this build has the CVODE walker.
 bool cvode_built();
 
-/// A problem with `integrator` in one line, or an empty string when it is valid: "rk4", or
-/// "cvode" in a build with CVODE, with positive, finite tolerances and a finite max_step >= 0.
+/// A problem with `integrator` as a file may record it, whether or not this build has CVODE,
+/// or an empty string: "rk4", or "cvode" with rtol in [1e-15, 1e-2], atol in (0, 1] [m, m/s] and
+/// max_step 0 (none) or in [kMinTimeStep, 1] s.
+std::string validate_record(const Integrator& integrator);
+
+/// validate_record, and "cvode" only in a build with CVODE: the integrator to run.
 std::string validate(const Integrator& integrator);
+
+/// The noise of the stride map computed by `integrator` (RK4 at `map_dt` [s]) [m, m/s].
+double map_accuracy(const Integrator& integrator, double map_dt);
+
+/// A problem with the Jacobian's difference step `h` [m, m/s] for the map of `integrator`, or an
+/// empty string: h must lie in [1e5 map_accuracy, 1e-3], where differences are a derivative
+/// rather than rounding noise (a step of 1e-17 gave lambda = 0, "stable", for |lambda| = 1.118).
+std::string validate_difference_step(const Integrator& integrator, double map_dt, double h);
 
 /// "rk4 dt <dt> s" or "cvode rtol <rtol> atol <atol>[ max step <h> s]", for reports; `dt` [s]
 /// is RK4's step.
@@ -36,11 +48,12 @@ bool run_scan(const Integrator& integrator, const ScanSpec& spec, std::int64_t b
 
 /// fixed_points_from_scan (fixed_points.hpp) with the walkers of `integrator`; RK4 at `map_dt`.
 ScanFixedPoints fixed_points_from_scan(const Integrator& integrator, const ScanSpec& spec,
-                                       const ScanResults& results, double map_dt,
-                                       const NewtonOptions& newton);
+                                       const ScanResults& results, double map_dt, const NewtonOptions& newton,
+                                       const StopRequest& stop = {});
 
 /// fixed_points_at (fixed_points.hpp) with the walkers of `integrator`; RK4 at `map.dt`.
 std::vector<FixedPoint> fixed_points_at(const Integrator& integrator, const WalkSettings& map, double energy,
-                                        const PointSearch& search, const NewtonOptions& newton);
+                                        const PointSearch& search, const NewtonOptions& newton,
+                                        const StopRequest& stop = {});
 
 } // namespace slipwalk
