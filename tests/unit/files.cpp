@@ -305,6 +305,12 @@ TEST_CASE("The scan reader refuses wrong types, unknown statuses and foreign fla
                H5Dclose(ds);
              }),
              Catch::Contains("status has flags other than this build's"));
+  // A variable that is a link to another file (here a FIFO, which would block the read).
+  CHECK_THAT(edited([&](Edit& e) {
+               H5Ldelete(e.file(), "t_end", H5P_DEFAULT);
+               H5Lcreate_external("/dev/stdin", "t_end", e.file(), "t_end", H5P_DEFAULT, H5P_DEFAULT);
+             }),
+             Catch::Contains("t_end is a link, not a variable of this file"));
   CHECK_THAT(edited([&](Edit& e) { h5::write_attribute(e.file(), "integrator", std::string("fancy")); }),
              Catch::Contains("unknown integrator 'fancy'"));
   // An array where one value belongs would overrun the reader's single int64.
