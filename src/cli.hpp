@@ -128,8 +128,16 @@ inline void print_error(const std::string& program, const std::string& message) 
 }
 
 /// Parses argv; on a parse error prints "<program>: error: <what>" and returns its exit code,
-/// on --help prints the help and returns 0; returns -1 when the program should go on.
+/// on --help prints the help and returns 0; returns -1 when the program should go on. An empty
+/// argument is refused first: CLI11 2.1 takes it for the name of an option group (which has
+/// none) and loops for ever (found by fuzz_walk_command), and no option of ours takes one.
 inline int parse_command_line(CLI::App& app, int argc, const char* const* argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (argv[i][0] == '\0') {
+      print_error(app.get_name(), "argument " + std::to_string(i) + " is empty");
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -108,7 +108,8 @@ int partial_files(const fs::path& dir) {
 void check_refused(const std::string& command, const std::string& program, const std::string& says) {
   const Run r = run(command);
   INFO(command << " -> exit " << r.exit_code << ", stderr: " << r.err);
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code != 0);
+  CHECK(r.exit_code < 124); // not `timeout`'s 124, nor a signal's 128 + n
   CHECK(lines(r.err) == 1);
   CHECK(r.err.rfind(program + ": error: ", 0) == 0);
   CHECK(r.err.find(says) != std::string::npos);
@@ -159,6 +160,10 @@ TEST_CASE("Hostile option values are refused in one short line", "[app][bad-inpu
   fs::remove(dir / "rules.toml");
   const Run newline = run(kWalk + kStable + " --rules 'a\nb'");
   CHECK(lines(newline.err) == 1);
+  // CLI11 2.1 looped for ever on an empty argument where an app has an option group (walk's
+  // start): fuzz_walk_command found it.
+  check_refused("timeout 60 " + kWalk + " '' --steps 30", "walk", "argument 1 is empty");
+  check_refused("timeout 60 " + kWalk + kStable + " --rules seed ''", "walk", "argument 8 is empty");
   check_refused(kFind + " --energy 839 --alpha 1.068 --threads 100000", "find_fixed_points",
                 "--threads must be at least 1 and at most 1024, got 100000");
   check_refused(kScanGrid + kTiny + " -o " + (dir / "o.h5").string() + " --threads 100000", "scan_grid",

@@ -13,7 +13,8 @@
 namespace slipwalk::fuzz {
 namespace {
 
-/// The most values a variable of the text gets written (more are declared, left unwritten).
+/// The most values a variable of the text gets written (more are declared, left unwritten), and
+/// the most an attribute holds.
 constexpr hsize_t kMaxWritten = 1 << 16;
 constexpr hsize_t kMaxDeclared = hsize_t{1} << 40;
 
@@ -123,7 +124,8 @@ void make(hid_t file, const std::string& line) {
     const hid_t object =
         slash == std::string::npos ? file : H5Oopen(file, name.substr(0, slash).c_str(), H5P_DEFAULT);
     const std::string attribute = slash == std::string::npos ? name : name.substr(slash + 1);
-    if (object >= 0 && (!type.is_string || count == 1)) {
+    // An attribute is held whole in memory by HDF5 (no chunks), so only small ones are made.
+    if (object >= 0 && count <= kMaxWritten && (!type.is_string || count == 1)) {
       H5Adelete(object, attribute.c_str());
       const hid_t a = H5Acreate2(object, attribute.c_str(), type.id, space, H5P_DEFAULT, H5P_DEFAULT);
       if (a >= 0 && write) H5Awrite(a, memory, data);
