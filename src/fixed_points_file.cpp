@@ -1,7 +1,14 @@
 #include <slipwalk/io/fixed_points_file.hpp>
 
+#include <cmath>
 #include <complex>
 #include <cstdio>
+
+#include <slipwalk/limits.hpp>
+
+#include <slipwalk/io/error.hpp>
+#include "file_header.hpp"
+#include "h5.hpp"
 
 namespace slipwalk {
 namespace {
@@ -13,6 +20,12 @@ std::string format(const char* pattern, auto... values) {
 }
 
 std::string complex_text(std::complex<double> z) { return format("%9.6f%+9.6fi", z.real(), z.imag()); }
+
+double positive_attribute(const h5::Reader& file, const std::string& name) {
+  const double v = file.double_attribute(name);
+  if (!(v > 0.0 && std::isfinite(v))) throw Error(file.path() + ": attribute " + name + " must be positive");
+  return v;
+}
 
 } // namespace
 
@@ -40,6 +53,54 @@ Dataset fixed_points_dataset(const FixedPointsReport& r, const Provenance& prove
 void write_fixed_points_file(const std::string& path, const FixedPointsReport& r,
                              const Provenance& provenance) {
   write_dataset(path, fixed_points_dataset(r, provenance));
+}
+
+FixedPointsFile read_fixed_points_file(const std::string& path) {
+  const h5::Reader file(path);
+  check_header(file, "fixed_points", kFixedPointsSchemaVersion);
+  FixedPointsFile f;
+  f.provenance = read_provenance(file);
+  FixedPointsReport& r = f.report;
+  r.mode = file.string_attribute("mode");
+  if (r.mode != "scan" && r.mode != "point")
+    throw Error(path + ": mode " + quote(r.mode) + " is not scan or point");
+  r.source = file.string_attribute("source");
+  r.rules = read_rules(file);
+  r.integrator = read_integrator(file);
+  r.model = read_model(file);
+  r.map_dt = file.double_attribute("map_dt");
+  if (const std::string problem = check_time_step(r.map_dt, "map dt"); !problem.empty()) {
+    throw Error(path + ": " + problem);
+  }
+  try {
+    r.newton.jacobian = parse_jacobian(file.string_attribute("jacobian"));
+  } catch (const Error& e) {
+    throw Error(path + ": " + e.what());
+  }
+  r.newton.difference_step = positive_attribute(file, "difference_step");
+  r.newton.tolerance = positive_attribute(file, "newton_tolerance");
+  r.wall_seconds = file.double_attribute("wall_seconds");
+
+  if (file.index_dimension("eig", 0) != 2) throw Error(path + ": eig is not the two eigenvalues");
+  const hsize_t n = file.index_dimension("fixed_point", 0);
+  r.gaits.resize(n);
+  h5::read_fields(file, kFixedPointFields, r.gaits, 2);
+  for (FixedPoint& g : r.gaits) {
+    g.converged = true; // the file holds converged gaits only
+    g.status = Status::ok;
+    g.eig.ok = true;
+  }
+
+  const hsize_t m = file.index_dimension("candidate", 0);
+  r.candidates.assign(m, Candidate{0.0, 0.0, 0.0, {-1, -1, -1}, -1});
+  h5::read_fields(file, kCandidateFields, r.candidates, 0);
+  for (hsize_t i = 0; i < m; ++i) {
+    const int gait = r.candidates[i].gait;
+    if (gait < -1 || gait >= static_cast<std::int64_t>(n)) {
+      throw Error(path + ": candidate_fixed_point holds " + std::to_string(gait) + ", not a fixed point");
+    }
+  }
+  return f;
 }
 
 std::string fixed_points_table(const FixedPointsReport& r) {

@@ -1,6 +1,32 @@
 #include <slipwalk/io/walk_file.hpp>
 
+#include <cstdint>
+#include <string>
+
+#include <slipwalk/io/error.hpp>
+#include "file_header.hpp"
+#include "h5.hpp"
+
 namespace slipwalk {
+namespace {
+
+int int_in(const h5::Reader& file, const std::string& name, std::int64_t low, std::int64_t high) {
+  const std::int64_t v = file.int_attribute(name);
+  if (v < low || v > high) {
+    throw Error(file.path() + ": attribute " + name + " = " + std::to_string(v) + " lies outside [" +
+                std::to_string(low) + ", " + std::to_string(high) + "]");
+  }
+  return static_cast<int>(v);
+}
+
+Status status_named(const h5::Reader& file, const std::string& name) {
+  for (Status s : kFileStatuses) {
+    if (s != Status::not_run && status_name(s) == name) return s;
+  }
+  throw Error(file.path() + ": status " + quote(name) + " is not the outcome of a walk");
+}
+
+} // namespace
 
 Dataset walk_dataset(const WalkSpec& spec, const WalkResult& r, const Provenance& provenance) {
   Dataset d;
@@ -33,6 +59,48 @@ Dataset walk_dataset(const WalkSpec& spec, const WalkResult& r, const Provenance
 void write_walk_file(const std::string& path, const WalkSpec& spec, const WalkResult& result,
                      const Provenance& provenance) {
   write_dataset(path, walk_dataset(spec, result, provenance));
+}
+
+WalkFile read_walk_file(const std::string& path) {
+  const h5::Reader file(path);
+  check_header(file, "walk", kWalkSchemaVersion);
+  WalkFile w;
+  w.provenance = read_provenance(file);
+  WalkSpec& spec = w.spec;
+  spec.rules = read_rules(file);
+  if (read_integrator(file).name != "rk4") throw Error(path + ": a walk file's integrator is rk4");
+  spec.model = read_model(file);
+  spec.energy = file.double_attribute("energy");
+  spec.touchdown_angle = file.double_attribute("alpha");
+  spec.start = {file.double_attribute("start_y"), file.double_attribute("start_vy")};
+  spec.dt = file.double_attribute("dt");
+  spec.steps = int_in(file, "steps", 1, kMaxWalkSteps);
+  spec.max_stride_time = file.double_attribute("max_stride_time");
+  spec.sample_every = int_in(file, "every", 1, INT32_MAX);
+  if (const std::string problem = validate(spec); !problem.empty()) {
+    throw Error(path + ": its settings are invalid: " + problem);
+  }
+  WalkResult& r = w.result;
+  r.status = status_named(file, file.string_attribute("status"));
+  r.end_time = file.double_attribute("t_end");
+  r.steps = int_in(file, "steps_taken", 0, spec.steps);
+  r.strides = int_in(file, "strides", 0, INT32_MAX);
+  r.max_energy_error = file.double_attribute("max_energy_error");
+  r.integration_steps = file.int_attribute("integration_steps");
+
+  if (file.index_dimension("leg", 1) != 2) throw Error(path + ": its legs are not 1 and 2");
+  const hsize_t samples = file.index_dimension("sample", 0);
+  const hsize_t events = file.index_dimension("event", 0);
+  r.samples.resize(samples);
+  r.events.resize(events);
+  h5::read_fields(file, kTrajectoryFields, r.samples, 2);
+  h5::read_fields(file, kEventFields, r.events, 2);
+  for (hsize_t i = 0; i < events; ++i) {
+    const TrajectoryEvent& e = r.events[i];
+    if (e.leg != 1 && e.leg != 2) throw Error(path + ": event_leg holds " + std::to_string(e.leg));
+    r.events[i].event.status = e.event.kind == EventKind::end ? r.status : Status::running;
+  }
+  return w;
 }
 
 } // namespace slipwalk

@@ -100,6 +100,8 @@ struct Field {
   /// The value in `record` at index `i` of the extra dimension (0 where there is none). Integer
   /// fields return their integer, exactly representable as a double.
   double (*value)(const Record& record, int i);
+  /// Sets that value in `record` from `v`, for the file's reader (the inverse of `value`).
+  void (*set)(Record& record, int i, double v);
   const char* extra = nullptr;  ///< the second dimension, if any
   FlagSet (*flags)() = nullptr; ///< for an enumeration: its CF flags
 };

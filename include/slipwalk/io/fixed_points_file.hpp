@@ -17,6 +17,7 @@
 
 namespace slipwalk {
 
+/// The layout version this build writes and reads (root attribute `slipwalk_schema`).
 inline constexpr std::int64_t kFixedPointsSchemaVersion = 1;
 
 /// The RK4 step of the stride map find_fixed_points (and the Python module) take unless told
@@ -26,11 +27,11 @@ inline constexpr double kDefaultMapDt = 1e-4;
 
 /// One grid configuration the seed's criterion picked, and the gait it led to.
 struct Candidate {
-  double energy; ///< [J]
-  double alpha;  ///< [rad]
-  double y0;     ///< [m]
-  GridIndex index;
-  int gait; ///< index into the gaits, -1 where Newton did not converge
+  double energy;   ///< [J]
+  double alpha;    ///< [rad]
+  double y0;       ///< [m]
+  GridIndex index; ///< on the scan's grid (not in the file: -1s when read back)
+  int gait;        ///< index into the gaits, -1 where Newton did not converge
 };
 
 /// Everything find_fixed_points reports.
@@ -49,47 +50,59 @@ struct FixedPointsReport {
 
 /// The variables on `fixed_point`: one gait each.
 inline constexpr std::array<Field<FixedPoint>, 14> kFixedPointFields{{
-    {"energy", "J", "total energy", FieldType::float64, [](const FixedPoint& g, int) { return g.energy; }},
-    {"alpha", "rad", "touchdown angle", FieldType::float64, [](const FixedPoint& g, int) { return g.alpha; }},
-    {"y", "m", "height at the VLO", FieldType::float64, [](const FixedPoint& g, int) { return g.z.y; }},
+    {"energy", "J", "total energy", FieldType::float64, [](const FixedPoint& g, int) { return g.energy; },
+     [](FixedPoint& g, int, double v) { g.energy = v; }},
+    {"alpha", "rad", "touchdown angle", FieldType::float64, [](const FixedPoint& g, int) { return g.alpha; },
+     [](FixedPoint& g, int, double v) { g.alpha = v; }},
+    {"y", "m", "height at the VLO", FieldType::float64, [](const FixedPoint& g, int) { return g.z.y; },
+     [](FixedPoint& g, int, double v) { g.z.y = v; }},
     {"vy", "m s-1", "vertical velocity at the VLO", FieldType::float64,
-     [](const FixedPoint& g, int) { return g.z.vy; }},
+     [](const FixedPoint& g, int) { return g.z.vy; }, [](FixedPoint& g, int, double v) { g.z.vy = v; }},
     {"vx", "m s-1", "horizontal velocity at the VLO", FieldType::float64,
-     [](const FixedPoint& g, int) { return g.vx; }},
+     [](const FixedPoint& g, int) { return g.vx; }, [](FixedPoint& g, int, double v) { g.vx = v; }},
     {"stable", "", "both eigenvalues inside the unit circle", FieldType::int8,
-     [](const FixedPoint& g, int) { return double(g.stable); }, nullptr,
+     [](const FixedPoint& g, int) { return double(g.stable); },
+     [](FixedPoint& g, int, double v) { g.stable = v != 0.0; }, nullptr,
      [] {
        return FlagSet{{0, 1}, "unstable stable"};
      }},
     {"max_modulus", "1", "largest eigenvalue modulus of the one-stride map", FieldType::float64,
-     [](const FixedPoint& g, int) { return g.eig.max_modulus; }},
+     [](const FixedPoint& g, int) { return g.eig.max_modulus; },
+     [](FixedPoint& g, int, double v) { g.eig.max_modulus = v; }},
     {"step_length", "m", "step length", FieldType::float64,
-     [](const FixedPoint& g, int) { return g.step_length; }},
+     [](const FixedPoint& g, int) { return g.step_length; },
+     [](FixedPoint& g, int, double v) { g.step_length = v; }},
     {"step_time", "s", "time from VLO to VLO", FieldType::float64,
-     [](const FixedPoint& g, int) { return g.step_time; }},
+     [](const FixedPoint& g, int) { return g.step_time; },
+     [](FixedPoint& g, int, double v) { g.step_time = v; }},
     {"speed", "m s-1", "mean forward speed, step length over step time", FieldType::float64,
-     [](const FixedPoint& g, int) { return g.speed; }},
+     [](const FixedPoint& g, int) { return g.speed; }, [](FixedPoint& g, int, double v) { g.speed = v; }},
     {"newton_iterations", "", "Newton iterations", FieldType::int32,
-     [](const FixedPoint& g, int) { return double(g.iterations); }},
+     [](const FixedPoint& g, int) { return double(g.iterations); },
+     [](FixedPoint& g, int, double v) { g.iterations = int(v); }},
     {"residual", "", "max |P(z*) - z*| over (y [m], vy [m/s])", FieldType::float64,
-     [](const FixedPoint& g, int) { return g.residual; }},
+     [](const FixedPoint& g, int) { return g.residual; },
+     [](FixedPoint& g, int, double v) { g.residual = v; }},
     {"eig_re", "1", "eigenvalue of dP/dz, real part", FieldType::float64,
-     [](const FixedPoint& g, int i) { return g.eig.values[i].real(); }, "eig"},
+     [](const FixedPoint& g, int i) { return g.eig.values[i].real(); },
+     [](FixedPoint& g, int i, double v) { g.eig.values[i].real(v); }, "eig"},
     {"eig_im", "1", "eigenvalue of dP/dz, imaginary part", FieldType::float64,
-     [](const FixedPoint& g, int i) { return g.eig.values[i].imag(); }, "eig"},
+     [](const FixedPoint& g, int i) { return g.eig.values[i].imag(); },
+     [](FixedPoint& g, int i, double v) { g.eig.values[i].imag(v); }, "eig"},
 }};
 
 /// The variables on `candidate`: the grid configurations of a scan that met the seed's
 /// criterion (none in point mode).
 inline constexpr std::array<Field<Candidate>, 4> kCandidateFields{{
     {"candidate_energy", "J", "energy of the configuration", FieldType::float64,
-     [](const Candidate& c, int) { return c.energy; }},
+     [](const Candidate& c, int) { return c.energy; }, [](Candidate& c, int, double v) { c.energy = v; }},
     {"candidate_alpha", "rad", "touchdown angle of the configuration", FieldType::float64,
-     [](const Candidate& c, int) { return c.alpha; }},
+     [](const Candidate& c, int) { return c.alpha; }, [](Candidate& c, int, double v) { c.alpha = v; }},
     {"candidate_y0", "m", "initial height of the configuration", FieldType::float64,
-     [](const Candidate& c, int) { return c.y0; }},
+     [](const Candidate& c, int) { return c.y0; }, [](Candidate& c, int, double v) { c.y0 = v; }},
     {"candidate_fixed_point", "", "fixed point Newton reached from the configuration (-1: none)",
-     FieldType::int32, [](const Candidate& c, int) { return double(c.gait); }},
+     FieldType::int32, [](const Candidate& c, int) { return double(c.gait); },
+     [](Candidate& c, int, double v) { c.gait = int(v); }},
 }};
 
 /// The fixed-points file's whole content for `report`: the root attributes (the header with
@@ -98,6 +111,17 @@ Dataset fixed_points_dataset(const FixedPointsReport& report, const Provenance& 
 
 /// Writes fixed_points_dataset(report, p) to `path` (a temporary name: see PendingOutput).
 void write_fixed_points_file(const std::string& path, const FixedPointsReport& report, const Provenance& p);
+
+/// A fixed-point file read back.
+struct FixedPointsFile {
+  FixedPointsReport report; ///< the gaits as stored: no Jacobian, no eigenvectors
+  Provenance provenance;
+};
+
+/// Reads a file written by write_fixed_points_file; throws Error naming the problem if `path`
+/// is not one (missing, not HDF5, truncated, a schema this build does not know, a missing or
+/// ill-typed variable, invalid settings, a candidate's gait that is not one of the file's).
+FixedPointsFile read_fixed_points_file(const std::string& path);
 
 /// The human-readable table of the gaits, with the grid configurations that led to each.
 std::string fixed_points_table(const FixedPointsReport& report);
