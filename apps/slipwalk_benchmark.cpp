@@ -247,6 +247,43 @@ int main(int argc, char** argv) {
               kernel_ns<Pack>(false, kKernelSteps / kLanes, repeats),
               kernel_ns<Pack>(true, kKernelSteps / kLanes, repeats));
 
+  {
+    // The stride map at the seed scan's fixed points (map dt 1e-4 s), one walker at a time: P
+    // alone, P with dP/dz by the variational equations, with one parameter column more, and by
+    // Richardson-extrapolated differences (the 8 strides of its stencils in lockstep batches).
+    const ScanFixedPoints fp = fixed_points_from_scan(spec, r, 1e-4);
+    const auto each_gait = [&](const auto& f) {
+      return median_time(repeats, [&] {
+        for (const FixedPoint& g : fp.gaits) {
+          WalkSettings map;
+          map.touchdown_angle = g.alpha;
+          map.dt = 1e-4;
+          keep(f(map, g));
+        }
+      });
+    };
+    const Timing plain =
+        each_gait([](const WalkSettings& m, const FixedPoint& g) { return stride(m, g.energy, g.z); });
+    const Timing exact = each_gait(
+        [](const WalkSettings& m, const FixedPoint& g) { return stride_derivatives(m, g.energy, g.z); });
+    ParameterSet alpha;
+    alpha.set(index_of(Parameter::alpha));
+    const Timing with_alpha = each_gait([&](const WalkSettings& m, const FixedPoint& g) {
+      return stride_derivatives(m, g.energy, g.z, alpha);
+    });
+    const Timing differences = each_gait([](const WalkSettings& m, const FixedPoint& g) {
+      return stride_derivatives(m, g.energy, g.z, {}, {JacobianMethod::differences, 1e-6});
+    });
+    const double n = double(fp.gaits.size());
+    std::printf(
+        "\nstride map at the %zu fixed points of the seed scan, 1 thread, us per map: P alone %.1f; with "
+        "dP/dz "
+        "(variational) %.1f, %.2fx; with dP/dz and dP/dalpha %.1f, %.2fx; dP/dz by differences %.1f, %.2fx\n",
+        fp.gaits.size(), plain.wall * 1e6 / n, exact.wall * 1e6 / n, exact.wall / plain.wall,
+        with_alpha.wall * 1e6 / n, with_alpha.wall / plain.wall, differences.wall * 1e6 / n,
+        differences.wall / plain.wall);
+  }
+
   const Timing pipeline = median_time(repeats, [&] {
     ScanResults x(spec);
     run_scan(spec, 0, spec.grid.size(), x, {cores, {}});
