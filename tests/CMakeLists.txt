@@ -71,6 +71,7 @@ add_test(NAME "package: consumer"
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package "-DGENERATOR=${CMAKE_GENERATOR}"
                  -DCXX_COMPILER=${CMAKE_CXX_COMPILER} "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+                 "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
                  -DPYTHON=${SLIPWALK_PYTHON} -DPYTHON_INSTALL_DIR=${python_install_dir}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
 # libFuzzer targets (tests/fuzz): clang, with the sanitizers and coverage in CMAKE_CXX_FLAGS.

@@ -3,7 +3,8 @@
 # core alone without OpenMP, and with the io component), runs an installed executable, and, where
 # the build has it, imports the installed Python module with PYTHONPATH set to its directory.
 # Inputs: BUILD_DIR, SOURCE_DIR (tests/package), WORK_DIR, GENERATOR, CXX_COMPILER, LAUNCHER (may
-# be empty), PYTHON, PYTHON_INSTALL_DIR (empty without the module).
+# be empty), CXX_FLAGS and LINKER_FLAGS (the build's own, which a consumer of a sanitized build
+# needs too; may be empty), PYTHON, PYTHON_INSTALL_DIR (empty without the module).
 cmake_minimum_required(VERSION 3.22) # the policies of the project, for if() and quoted strings
 
 function(run)
@@ -33,7 +34,8 @@ foreach(variant core io)
     set(io ON)
   endif()
   run(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${build} -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CXX_COMPILER}
-      -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER} -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix}
+      -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER} "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}"
+      "-DCMAKE_EXE_LINKER_FLAGS=${LINKER_FLAGS}" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix}
       -DCONSUMER_IO=${io})
   run(${CMAKE_COMMAND} --build ${build})
   execute_process(COMMAND ${build}/consumer WORKING_DIRECTORY ${build} RESULT_VARIABLE status
