@@ -1,0 +1,222 @@
+#pragma once
+/// \file
+/// Pseudo-arclength continuation (Keller's method) of the solution curve of F(x) = 0, where
+/// F maps R^n to R^(n-1): here the fixed points of the stride map with one parameter free,
+/// or a bifurcation's defining system with two.
+///
+/// From a solution x_k with unit tangent t_k (the kernel of F'(x_k), oriented along the way
+/// the curve is walked), a step of length ds predicts x_k + ds t_k and corrects it by Newton's
+/// method on
+///
+///     F(x) = 0,    t_k . (x - x_k) = ds
+///
+/// whose Jacobian [F'(x); t_k^T] stays regular through folds of the curve, where a parameter
+/// turns back. The next tangent solves [F'(x_{k+1}); t_k^T] t = (0, 1), which keeps its
+/// orientation through folds and simple branch points alike. The step grows after quick
+/// corrections and halves after failed ones (a stride that fails, Newton that does not
+/// converge, a tangent that turns by more than `max_turn`); below `min_step` the walk ends.
+///
+/// A system is any type with `Value evaluate(const Eigen::VectorXd& x) const`, where Value
+/// has at least `bool ok`, `Eigen::VectorXd residual` (F(x)) and `Eigen::MatrixXd jacobian`
+/// (F'(x), (n-1) x n). Systems add their own fields (the stride, its eigenvalues) for the
+/// caller. The unknowns are expected to be scaled so that a unit step means a comparable
+/// change in each.
+#include <Eigen/Dense>
+#include <cmath>
+#include <optional>
+
+namespace slipwalk {
+
+template <class S>
+concept ContinuationSystem = requires(const S& s, const Eigen::VectorXd& x) {
+  { s.evaluate(x).ok } -> std::convertible_to<bool>;
+  { s.evaluate(x).residual } -> std::convertible_to<Eigen::VectorXd>;
+  { s.evaluate(x).jacobian } -> std::convertible_to<Eigen::MatrixXd>;
+};
+
+/// Step control and Newton's tolerances of a continuation; lengths in the system's scaled
+/// units.
+struct ContinuationOptions {
+  double initial_step = 0.02;
+  double min_step = 1e-8;
+  double max_step = 0.1;
+  double tolerance = 1e-11; ///< on max |F(x)| of a corrected point
+  int max_iterations = 7;   ///< Newton iterations of one correction
+  double max_turn = 0.35;   ///< largest angle between successive tangents [rad]
+  int max_points = 3000;    ///< of one walk along the curve
+};
+
+/// A point of the curve: x, the system's value there, and the oriented unit tangent.
+template <class Value>
+struct CurvePoint {
+  Eigen::VectorXd x;
+  Value value;
+  Eigen::VectorXd tangent;
+};
+
+/// The unit tangent at a point with Jacobian `a` ((n-1) x n), oriented along `previous`; none
+/// where [a; previous^T] is singular.
+inline std::optional<Eigen::VectorXd> oriented_tangent(const Eigen::MatrixXd& a,
+                                                       const Eigen::VectorXd& previous) {
+  const Eigen::Index n = a.cols();
+  Eigen::MatrixXd m(n, n);
+  m << a, previous.transpose();
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
+  rhs(n - 1) = 1.0;
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(m);
+  if (!lu.isInvertible()) return std::nullopt;
+  const Eigen::VectorXd t = lu.solve(rhs);
+  if (!t.allFinite() || t.norm() == 0.0) return std::nullopt;
+  return t.normalized();
+}
+
+/// The kernel of `a` ((n-1) x n) at a regular point, as a unit vector with its `component`-th
+/// entry of the sign of `sign` (or its largest entry positive where that entry is zero).
+inline Eigen::VectorXd kernel_vector(const Eigen::MatrixXd& a, Eigen::Index component, double sign) {
+  // The last right singular vector: the direction a maps to the least.
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeFullV);
+  Eigen::VectorXd t = svd.matrixV().col(a.cols() - 1);
+  if (t(component) == 0.0) {
+    Eigen::Index largest = 0;
+    t.cwiseAbs().maxCoeff(&largest);
+    if (t(largest) < 0.0) t = -t;
+  } else if ((t(component) > 0.0) != (sign > 0.0)) {
+    t = -t;
+  }
+  return t;
+}
+
+/// Newton's method on F(x) = 0 together with normal . (x - anchor) = 0, from `x`. Returns the
+/// corrected point's x and value, or nothing; `last` receives the value of the last
+/// evaluation, so a caller can tell a failed stride from Newton that did not converge.
+template <ContinuationSystem System>
+auto correct(const System& system, Eigen::VectorXd x, const Eigen::VectorXd& anchor,
+             const Eigen::VectorXd& normal, const ContinuationOptions& o,
+             decltype(system.evaluate(x))* last = nullptr)
+    -> std::optional<std::pair<Eigen::VectorXd, decltype(system.evaluate(x))>> {
+  const Eigen::Index n = x.size();
+  for (int iteration = 0;; ++iteration) {
+    auto value = system.evaluate(x);
+    if (last != nullptr) *last = value;
+    if (!value.ok) return std::nullopt;
+    const double constraint = normal.dot(x - anchor);
+    const double residual = value.residual.cwiseAbs().maxCoeff();
+    if (residual < o.tolerance && std::fabs(constraint) < o.tolerance) return std::pair{x, std::move(value)};
+    if (iteration == o.max_iterations) return std::nullopt;
+    Eigen::MatrixXd m(n, n);
+    m << value.jacobian, normal.transpose();
+    Eigen::VectorXd rhs(n);
+    rhs << -value.residual, -constraint;
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(m);
+    if (!lu.isInvertible()) return std::nullopt;
+    const Eigen::VectorXd dx = lu.solve(rhs);
+    // A correction larger than a step would be a jump to some other part of the curve.
+    if (!dx.allFinite() || dx.norm() > 0.5) return std::nullopt;
+    x += dx;
+  }
+}
+
+/// The point of the curve at arclength `s` from `from` along its tangent: the correction of the
+/// prediction from.x + s from.tangent in the hyperplane normal to that tangent.
+template <ContinuationSystem System, class Value>
+std::optional<CurvePoint<Value>> point_along(const System& system, const CurvePoint<Value>& from, double s,
+                                             const ContinuationOptions& o, Value* last = nullptr) {
+  const Eigen::VectorXd predicted = from.x + s * from.tangent;
+  auto c = correct(system, predicted, predicted, from.tangent, o, last);
+  if (!c) return std::nullopt;
+  auto t = oriented_tangent(c->second.jacobian, from.tangent);
+  if (!t) return std::nullopt;
+  return CurvePoint<Value>{std::move(c->first), std::move(c->second), std::move(*t)};
+}
+
+namespace detail {
+/// The root of g in [a, b] by the Illinois method (g(a) = g_a > 0 >= g(b) = g_b), to an
+/// interval of `tolerance`: the end on the crossed side. events.hpp's find_crossing does the
+/// same to a few ulps, which along a curve costs twice the corrections for nothing.
+template <class G>
+double illinois(G&& g, double a, double g_a, double b, double g_b, double tolerance) {
+  int kept_side = 0; // +1: the positive end was kept last time, -1: the crossed end
+  for (int iteration = 0; iteration < 100 && b - a > tolerance; ++iteration) {
+    double c = b - g_b * (b - a) / (g_b - g_a);
+    if (!(c > a && c < b)) c = 0.5 * (a + b);
+    const double g_c = g(c);
+    if (g_c > 0.0) {
+      a = c;
+      g_a = g_c;
+      if (kept_side == -1) g_b *= 0.5;
+      kept_side = -1;
+    } else {
+      b = c;
+      g_b = g_c;
+      if (g_c == 0.0) break;
+      if (kept_side == +1) g_a *= 0.5;
+      kept_side = +1;
+    }
+  }
+  return b;
+}
+} // namespace detail
+
+/// Where a function of the curve's points, `f(point)`, changes sign between `from` and the
+/// point `step` further along (f(from) = f_from and f(to) = f_to of opposite signs): the point
+/// at its zero, to `tolerance` in arclength, by the Illinois method with each trial point
+/// corrected onto the curve. The result lies on the side of `to`, so the sign has changed
+/// there.
+template <ContinuationSystem System, class Value, class F>
+std::optional<CurvePoint<Value>> locate_along(const System& system, const CurvePoint<Value>& from,
+                                              double step, double f_from, double f_to, F f,
+                                              const ContinuationOptions& o, double tolerance = 1e-11) {
+  const double orient = f_from > 0.0 ? 1.0 : -1.0;
+  bool failed = false;
+  const auto g = [&](double s) {
+    const auto p = point_along(system, from, s, o);
+    if (!p) { // cannot happen within an accepted step unless the curve is barely resolved
+      failed = true;
+      return orient * f_from;
+    }
+    return orient * f(*p);
+  };
+  const double s = detail::illinois(g, 0.0, orient * f_from, step, orient * f_to, tolerance);
+  if (failed) return std::nullopt;
+  return point_along(system, from, s, o);
+}
+
+/// How a walk along a curve stopped.
+enum class WalkEnd : std::int8_t {
+  stopped,    ///< the visitor stopped it
+  min_step,   ///< no step above min_step could be taken
+  max_points, ///< max_points taken
+};
+
+/// Walks along the curve from `start`, in the direction of its tangent, with step control.
+/// Each accepted step goes to `visit(previous, next, step)`, which returns false to stop the
+/// walk (at an end it found, a bound, a closed loop). On WalkEnd::min_step, `failure` holds the
+/// value of the last failed evaluation (ok false where a stride failed, ok true where Newton
+/// did not converge or the tangent turned too far).
+template <ContinuationSystem System, class Value, class Visit>
+WalkEnd walk_curve(const System& system, CurvePoint<Value> start, const ContinuationOptions& o, Visit visit,
+                   Value& failure) {
+  CurvePoint<Value> here = std::move(start);
+  double ds = o.initial_step;
+  for (int n = 0; n < o.max_points; ++n) {
+    for (;;) {
+      if (ds < o.min_step) return WalkEnd::min_step;
+      Value last{};
+      auto next = point_along(system, here, ds, o, &last);
+      if (next && next->tangent.dot(here.tangent) > std::cos(o.max_turn)) {
+        const double taken = ds;
+        // Quick corrections: the curve is smooth at this scale; grow the step.
+        ds = std::min(o.max_step, 1.5 * ds);
+        if (!visit(here, *next, taken)) return WalkEnd::stopped;
+        here = std::move(*next);
+        break;
+      }
+      failure = next ? next->value : last;
+      if (next) failure.ok = true; // a turn too sharp, not a failed stride
+      ds *= 0.5;
+    }
+  }
+  return WalkEnd::max_points;
+}
+
+} // namespace slipwalk

@@ -1,0 +1,585 @@
+#pragma once
+/// \file
+/// Families of gaits in one parameter: each followed by pseudo-arclength continuation
+/// (continuation.hpp) from a fixed point both ways, with its bifurcations detected by sign
+/// changes of their test functions between neighbouring points (bifurcations.hpp) and located
+/// on the curve by the Illinois method, its ends found with their reasons, and new families
+/// started where they are born:
+///
+///   at a branch point of the symmetric family, the asymmetric family that crosses it: the
+///     point of the crossing family with vy = +offset, and the one with vy = -offset (both
+///     found by Newton on P(z) = z with vy fixed, which the symmetric family, all at vy = 0,
+///     cannot satisfy), each continued away from the crossing; the two halves are one family
+///     through the branch point, whose gaits on one side are the time-reversed mirror images
+///     (y*, -vy*) of those on the other (gait_system.hpp);
+///   at a branch point of an asymmetric family with vy* = 0, the symmetric family it crosses;
+///   at a flip, the period-two family: the fixed point of P o P at amplitude `offset` along
+///     the eigenvector of -1, found by Newton in the hyperplane normal to that eigenvector's
+///     part orthogonal to the period-one family (which it therefore does not meet nearby),
+///     continued away from the period-one family. Its own flips are reported, not followed.
+///
+/// A family ends where its parameter leaves its range (located on the bound), where y*
+/// reaches l0 or the touchdown height l0 sin(alpha) (located), where a stride of the map fails
+/// (its status says how: flight, backward, vlo_in_double_support, ...; located to the step
+/// control's smallest step), where the stride's contact sequence changes, where a period-two
+/// family meets the period-one family again, or where it closes on itself.
+///
+/// A start that lies on a family already followed (of the same kind, within kSameFamily at the
+/// same parameter) is not followed again: each family is reported once.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <slipwalk/bifurcations.hpp>
+#include <slipwalk/continuation.hpp>
+#include <slipwalk/gait_system.hpp>
+#include <slipwalk/stride_map.hpp>
+
+namespace slipwalk {
+
+/// A point of a family, as the files and the JSON report it.
+struct GaitSample {
+  std::array<double, kParameterCount> parameters{};  ///< the map point, by index_of [their units]
+  VloState z;                                        ///< [m, m/s]; period two: the orbit's first VLO
+  std::array<std::complex<double>, 2> eigenvalues{}; ///< of d(P^period)/dz, largest modulus first
+  double max_modulus = 0.0;
+  bool stable = false;
+  bool near_bifurcation = false; ///< an eigenvalue within kNearBifurcation of a bifurcation value
+  double arclength = 0.0;        ///< along the family, in the scaled unknowns
+  double step_length = 0.0;      ///< of the first stride [m]
+  double step_time = 0.0;        ///< of the first stride, VLO to VLO [s]
+
+  double parameter(Parameter p) const { return parameters[index_of(p)]; }
+};
+
+inline GaitSample sample_of(const GaitValue& v, double arclength) {
+  GaitSample s;
+  for (Parameter p : kParameters) s.parameters[index_of(p)] = parameter_value(v.settings, v.energy, p);
+  s.z = v.z;
+  const Eigenpairs e = eigenpairs(v.map_jacobian);
+  s.eigenvalues = e.values;
+  s.max_modulus = e.max_modulus;
+  s.stable = e.ok && e.max_modulus < 1.0;
+  s.near_bifurcation = bifurcation_distance(e.values) < kNearBifurcation;
+  s.arclength = arclength;
+  s.step_length = v.stride.step_length;
+  s.step_time = v.stride.step_time;
+  return s;
+}
+
+/// A located bifurcation, or an end of a family.
+struct Bifurcation {
+  BifurcationKind kind = BifurcationKind::end;
+  std::string reason;
+  FamilyKind family = FamilyKind::symmetric; ///< of the family it was located on
+  int branch = -1;                           ///< that family's index
+  GaitSample at;
+  double test_value = 0.0; ///< the located test function's value (0 for ends)
+};
+
+/// A family of gaits in one parameter.
+struct Branch {
+  FamilyKind kind = FamilyKind::symmetric;
+  Parameter parameter = Parameter::alpha;
+  std::vector<GaitSample> points; ///< in order of arclength
+  int parent = -1;                ///< the family it was born from, or -1 for one started from a gait
+  /// The continuation's unknowns and unit tangents at the points: where a later start is
+  /// checked against the family.
+  std::vector<Eigen::VectorXd> x;
+  std::vector<Eigen::VectorXd> tangents;
+};
+
+/// A start of a family closer than this to a family already followed, at the same parameter,
+/// is on it [m, m/s]. Families of one kind meet only at bifurcations, where each is followed
+/// from one start anyway; two gaits this close at one parameter are one gait.
+inline constexpr double kSameFamily = 1e-6;
+
+struct FamilyOptions {
+  Parameter parameter = Parameter::alpha;
+  double min = 0.0; ///< range of the parameter [its units]
+  double max = 0.0;
+  ContinuationOptions continuation;
+  DerivativeOptions derivatives;
+  /// vy [m/s] of the first point of an asymmetric family off a branch point; amplitude along
+  /// the eigenvector [m, m/s] of the first period-two point off a flip.
+  double branch_offset = 1e-4;
+  double flip_offset = 1e-3;
+  bool switch_branches = true; ///< follow the families born at branch points and flips
+  int max_branches = 64;
+  int max_points = 400; ///< of one family
+};
+
+/// Every family followed and every bifurcation located on them.
+struct Families {
+  std::vector<Branch> branches;
+  std::vector<Bifurcation> bifurcations;
+};
+
+/// What the events of one stride from a VLO looked like: where a family ends, they say why,
+/// and the take-off angle names the time-reversed mirror image of an asymmetric gait.
+struct StrideEvents {
+  Status status = Status::running;
+  double touchdown_vy = 0.0;  ///< vertical velocity at the touchdown [m/s]
+  double takeoff_angle = 0.0; ///< of the trailing leg from the horizontal at its take-off [rad]
+};
+
+namespace detail {
+struct StrideEventsObserver {
+  StrideEvents* out;
+  template <class AnyWalker>
+  void on_event(const AnyWalker&, const Event& e) {
+    if (e.kind == EventKind::touchdown) out->touchdown_vy = e.state.vy;
+    if (e.kind == EventKind::takeoff) out->takeoff_angle = std::atan2(e.state.y, e.state.x - e.toe);
+  }
+};
+} // namespace detail
+
+template <class Walkers = Rk4Walkers>
+StrideEvents stride_events(const WalkSettings& settings, double energy, VloState z,
+                           const Walkers& walkers = {}) {
+  StrideEvents result;
+  WalkSettings one = settings;
+  one.goal = {1, 0};
+  auto walker = walkers(one, energy, z);
+  detail::StrideEventsObserver observer{&result};
+  result.status = walker.run(observer);
+  return result;
+}
+
+namespace detail {
+
+using GaitPoint = CurvePoint<GaitValue>;
+
+/// Unknowns of the symmetric or period-two system from an asymmetric one's (y, vy, q) and back.
+inline Eigen::VectorXd convert_unknowns(const Eigen::VectorXd& x, FamilyKind from, FamilyKind to) {
+  const bool from_pinned = from == FamilyKind::symmetric;
+  const bool to_pinned = to == FamilyKind::symmetric;
+  if (from_pinned == to_pinned) return x;
+  const Eigen::Index q = x.size() - (from_pinned ? 1 : 2);
+  Eigen::VectorXd out(to_pinned ? 1 + q : 2 + q);
+  if (to_pinned) {
+    out << x(0), x.tail(q);
+  } else {
+    out << x(0), 0.0, x.tail(q);
+  }
+  return out;
+}
+
+/// The cubic Hermite interpolant of the curve between two of its points, at arclength
+/// fraction u in [0, 1] of the chord-length step h.
+inline Eigen::VectorXd hermite(const Eigen::VectorXd& a, const Eigen::VectorXd& ta, const Eigen::VectorXd& b,
+                               const Eigen::VectorXd& tb, double h, double u) {
+  const double u2 = u * u;
+  const double u3 = u2 * u;
+  return (2 * u3 - 3 * u2 + 1) * a + h * (u3 - 2 * u2 + u) * ta + (-2 * u3 + 3 * u2) * b + h * (u3 - u2) * tb;
+}
+
+/// Whether the unknowns `x` (state then the one parameter last) lie on the branch: some
+/// segment spans x's parameter and its interpolant there is within kSameFamily of x's state.
+inline bool on_branch(const Branch& b, const Eigen::VectorXd& x) {
+  const Eigen::Index qi = x.size() - 1;
+  for (std::size_t i = 0; i + 1 < b.x.size(); ++i) {
+    const Eigen::VectorXd& xa = b.x[i];
+    const Eigen::VectorXd& xb = b.x[i + 1];
+    if ((x(qi) - xa(qi)) * (x(qi) - xb(qi)) > 0.0) continue;
+    if ((x.head(qi) - xa.head(qi)).cwiseAbs().maxCoeff() > 0.1) continue;
+    const double h = (xb - xa).norm();
+    // The fraction u where the interpolant's parameter equals x's, by bisection.
+    double lo = 0.0;
+    double hi = 1.0;
+    const double sign = xb(qi) >= xa(qi) ? 1.0 : -1.0;
+    for (int k = 0; k < 60; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      const double q = hermite(xa, b.tangents[i], xb, b.tangents[i + 1], h, mid)(qi);
+      ((q - x(qi)) * sign < 0.0 ? lo : hi) = mid;
+    }
+    const Eigen::VectorXd at = hermite(xa, b.tangents[i], xb, b.tangents[i + 1], h, 0.5 * (lo + hi));
+    if ((at.head(qi) - x.head(qi)).cwiseAbs().maxCoeff() < kSameFamily) return true;
+  }
+  return false;
+}
+
+inline std::string format_number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", v);
+  return text;
+}
+
+/// Why a family ends where no further step succeeds, after `last`: the failure, and what the
+/// last gait's stride shows (its height near l0, a touchdown that only just happens).
+template <class Walkers>
+std::string end_reason(const GaitValue& failure, const GaitValue& last, const Walkers& walkers) {
+  std::string why = failure.ok ? "the corrector does not converge below the smallest step"
+                    : failure.status == Status::ok
+                        ? "a stride of the derivatives' stencil fails"
+                        : "a stride fails: " + std::string(status_name(failure.status));
+  const double l0 = last.settings.model.leg_length;
+  if (l0 - last.z.y < 1e-4) return "y* reaches l0 (" + why + ")";
+  const StrideEvents e = stride_events(last.settings, last.energy, last.z, walkers);
+  const double modulus = eigenpairs(last.map_jacobian).max_modulus;
+  if (e.status == Status::ok && std::fabs(e.touchdown_vy) < 1e-2) {
+    return "the touchdown becomes tangential (vy = " + format_number(e.touchdown_vy) +
+           " m/s at touchdown, |lambda| = " + format_number(modulus) + "): " + why;
+  }
+  return why;
+}
+
+} // namespace detail
+
+/// Follows families of gaits in one parameter from starting fixed points, and the families
+/// born on them (see the file comment).
+template <class Walkers = Rk4Walkers>
+class FamilyTracer {
+ public:
+  FamilyTracer(const WalkSettings& settings, double energy, const FamilyOptions& options,
+               const Walkers& walkers = {})
+      : settings_(settings), energy_(energy), o_(options), walkers_(walkers) {}
+
+  /// Follows the family through the fixed point z at the tracer's map point, unless it lies on
+  /// one followed already; symmetric where |vy| < kSymmetric. Returns its branch index or -1.
+  int follow(VloState z) {
+    const FamilyKind kind = std::fabs(z.vy) < kSymmetric ? FamilyKind::symmetric : FamilyKind::asymmetric;
+    const GaitSystem<Walkers> system = system_of(kind);
+    if (kind == FamilyKind::symmetric) z.vy = 0.0;
+    return follow_both_ways(system, system.unknowns(z, settings_, energy_), -1);
+  }
+
+  /// Follows the families born on those followed so far (and on those, in turn).
+  void switch_branches() {
+    for (std::size_t i = 0; i < result_.bifurcations.size(); ++i) {
+      if (static_cast<int>(result_.branches.size()) >= o_.max_branches) return;
+      // Copies: following a family appends to both lists.
+      const Bifurcation b = result_.bifurcations[i];
+      const LocatedPoint at = located_[i];
+      if (b.kind == BifurcationKind::branch_point && b.family == FamilyKind::symmetric) {
+        asymmetric_from_branch_point(at, b.branch);
+      } else if (b.kind == BifurcationKind::branch_point && std::fabs(b.at.z.vy) < kSymmetric) {
+        const GaitSystem<Walkers> symmetric = system_of(FamilyKind::symmetric);
+        follow_both_ways(symmetric, detail::convert_unknowns(at.x, b.family, FamilyKind::symmetric),
+                         b.branch);
+      } else if (b.kind == BifurcationKind::flip && b.family != FamilyKind::period_two) {
+        period_two_from_flip(at, b.family, b.branch);
+      }
+    }
+  }
+
+  const Families& families() const { return result_; }
+
+  /// |vy| [m/s] below which a start is taken as symmetric.
+  static constexpr double kSymmetric = 1e-9;
+
+ private:
+  struct LocatedPoint {
+    Eigen::VectorXd x;
+    Eigen::VectorXd tangent;
+  };
+
+  GaitSystem<Walkers> system_of(FamilyKind kind) const {
+    return {settings_, energy_, kind, {o_.parameter}, o_.derivatives, walkers_};
+  }
+
+  // One walk: the points after `start` in its direction, and what was located on the way.
+  struct Walk {
+    std::vector<detail::GaitPoint> points;
+    std::vector<double> arclength;
+    std::vector<std::pair<Bifurcation, LocatedPoint>> events; // arclength in .at
+  };
+
+  Walk walk(const GaitSystem<Walkers>& system, const detail::GaitPoint& start) const {
+    Walk w;
+    const Eigen::Index qi = system.size() - 1;
+    const double scale = continuation_scale(o_.parameter);
+    const double q_min = o_.min / scale;
+    const double q_max = o_.max / scale;
+    const FamilyKind kind = system.kind;
+    const int touchdowns = start.value.stride.touchdowns;
+    const int takeoffs = start.value.stride.takeoffs;
+    ContinuationOptions c = o_.continuation;
+    c.max_points = o_.max_points;
+    double s = 0.0;
+    const auto add_event = [&](BifurcationKind k, const std::string& reason, const detail::GaitPoint& p,
+                               double at_s, double value) {
+      Bifurcation b{k, reason, kind, -1, sample_of(p.value, at_s), value};
+      w.events.push_back({b, LocatedPoint{p.x, p.tangent}});
+    };
+    const auto end_at = [&](const std::string& reason, const detail::GaitPoint& p, double at_s) {
+      add_event(BifurcationKind::end, reason, p, at_s, 0.0);
+    };
+    const auto test = [](BifurcationKind k) {
+      return [k](const detail::GaitPoint& p) { return determinant_test(k, p.value.map_jacobian); };
+    };
+    // The symmetric family's branch-point factor, its normal oriented by the tangent (y, q).
+    const auto symmetric_branch = [](const detail::GaitPoint& p) {
+      const Eigen::Vector2d normal(-p.tangent(1), p.tangent(0));
+      return symmetric_branch_test(p.value, symmetric_normal(p.value, normal));
+    };
+    const auto q_of = [qi](const detail::GaitPoint& p) { return p.x(qi); };
+    const auto tangent_q = [qi](const detail::GaitPoint& p) { return p.tangent(qi); };
+    // Where f changes sign between a and b: the located point, appended as a family point too.
+    const auto locate = [&](const detail::GaitPoint& a, double step, double fa, double fb, auto f) {
+      return locate_along(system, a, step, fa, fb, f, c);
+    };
+    const detail::GaitPoint& first = start;
+    const auto visit = [&](const detail::GaitPoint& a, const detail::GaitPoint& b, double step) {
+      const auto along = [&](const detail::GaitPoint& p) { return s + a.tangent.dot(p.x - a.x); };
+      // Ends that can be located on the curve: the parameter's bound, y* at l0 or at the
+      // touchdown height. The first crossed (in arclength) ends the walk.
+      struct Bound {
+        double fa, fb;
+        std::function<double(const detail::GaitPoint&)> f;
+        std::string reason;
+      };
+      const auto height_margin = [](const detail::GaitPoint& p) {
+        return p.value.settings.model.leg_length - p.value.z.y;
+      };
+      const auto touchdown_margin = [](const detail::GaitPoint& p) {
+        return p.value.z.y - p.value.settings.model.leg_length * std::sin(p.value.settings.touchdown_angle);
+      };
+      std::vector<Bound> bounds;
+      if (q_of(b) > q_max) {
+        bounds.push_back({q_max - q_of(a), q_max - q_of(b),
+                          [&](const detail::GaitPoint& p) { return q_max - q_of(p); },
+                          std::string(parameter_name(o_.parameter)) + " reaches the end of its range"});
+      }
+      if (q_of(b) < q_min) {
+        bounds.push_back({q_of(a) - q_min, q_of(b) - q_min,
+                          [&](const detail::GaitPoint& p) { return q_of(p) - q_min; },
+                          std::string(parameter_name(o_.parameter)) + " reaches the start of its range"});
+      }
+      if (height_margin(b) <= 0.0)
+        bounds.push_back({height_margin(a), height_margin(b), height_margin, "y* reaches l0"});
+      // Below the touchdown height a VLO with vy <= 0 never touches down (its guard never
+      // becomes positive); rising, it does, so that is no end.
+      if (touchdown_margin(b) <= 0.0 && b.value.z.vy <= 0.0) {
+        bounds.push_back({touchdown_margin(a), touchdown_margin(b), touchdown_margin,
+                          "y* reaches the touchdown height l0 sin(alpha)"});
+      }
+      std::optional<detail::GaitPoint> end_point;
+      std::string end_reason;
+      for (const Bound& bound : bounds) {
+        auto p = locate(a, step, bound.fa, bound.fb, bound.f);
+        if (p && (!end_point || along(*p) < along(*end_point))) {
+          end_point = std::move(p);
+          end_reason = bound.reason;
+        }
+      }
+      if (b.value.stride.touchdowns != touchdowns || b.value.stride.takeoffs != takeoffs) {
+        end_at("the contact sequence changes (" + std::to_string(b.value.stride.touchdowns) +
+                   " touchdowns, " + std::to_string(b.value.stride.takeoffs) + " take-offs a stride)",
+               a, s);
+        return false;
+      }
+      if (kind == FamilyKind::period_two &&
+          std::max(std::fabs(b.value.stride.next.y - b.value.z.y),
+                   std::fabs(b.value.stride.next.vy - b.value.z.vy)) < kSameFamily) {
+        end_at("the period-two family meets the period-one family", b, s + step);
+        w.points.push_back(b);
+        w.arclength.push_back(s + step);
+        return false;
+      }
+      if (kind == FamilyKind::symmetric &&
+          b.value.fixed_point_residual.cwiseAbs().maxCoeff() > 1e3 * c.tolerance) {
+        end_at("vy* = 0 no longer holds on the symmetric family", a, s);
+        return false;
+      }
+      // Bifurcations: sign changes of the test functions, each located, those before an end kept.
+      const detail::GaitPoint& limit = end_point ? *end_point : b;
+      const double limit_s = along(limit);
+      const auto check = [&](BifurcationKind k, auto f, const std::string& reason) {
+        const double fa = f(a);
+        const double fb = f(b);
+        if ((fa > 0.0) == (fb > 0.0) || fa == 0.0) return;
+        auto p = locate(a, step, fa, fb, f);
+        if (!p || along(*p) > limit_s) return;
+        if (k == BifurcationKind::neimark_sacker && !complex_pair(p->value.map_jacobian)) return;
+        // A sign change that is not a zero of the determinant is a test function's jump where
+        // the map's derivatives are no longer resolved (at a family's singular end).
+        const Eigen::Matrix2d& j = p->value.map_jacobian;
+        if (std::fabs(determinant_test(k, j)) > 1e-6 * (1.0 + j.squaredNorm())) return;
+        add_event(k, reason, *p, along(*p), determinant_test(k, p->value.map_jacobian));
+      };
+      const bool turned = (tangent_q(a) > 0.0) != (tangent_q(b) > 0.0);
+      // A fold is located on det(J - I), which changes sign there with the tangent's parameter
+      // component (for the symmetric family through its factor n_y).
+      if (turned)
+        check(BifurcationKind::fold, test(BifurcationKind::fold),
+              "a real eigenvalue through +1; the family turns back");
+      if (kind == FamilyKind::symmetric) {
+        check(BifurcationKind::branch_point, symmetric_branch,
+              "a real eigenvalue through +1 without a turn: asymmetric gaits cross the symmetric family");
+      } else if (!turned) {
+        check(BifurcationKind::branch_point, test(BifurcationKind::branch_point),
+              "a real eigenvalue through +1 without a turn: another family crosses this one");
+      }
+      check(BifurcationKind::flip, test(BifurcationKind::flip),
+            "a real eigenvalue through -1: a period-two family is born");
+      check(BifurcationKind::neimark_sacker, test(BifurcationKind::neimark_sacker),
+            "a complex pair through the unit circle");
+      if (end_point) {
+        const double at = along(*end_point);
+        w.points.push_back(*end_point);
+        w.arclength.push_back(at);
+        end_at(end_reason, *end_point, at);
+        return false;
+      }
+      // Closed on itself: the start lies within this step, on the curve.
+      if (w.points.size() > 2) {
+        const double ahead = a.tangent.dot(first.x - a.x);
+        if (ahead > 0.0 && ahead <= step && (first.x - a.x - ahead * a.tangent).norm() < 1e-3 * step) {
+          end_at("the family closes on itself", a, s);
+          return false;
+        }
+      }
+      s += step;
+      w.points.push_back(b);
+      w.arclength.push_back(s);
+      return true;
+    };
+    GaitValue failure;
+    const WalkEnd how = walk_curve(system, start, c, visit, failure);
+    const detail::GaitPoint& last = w.points.empty() ? start : w.points.back();
+    const double last_s = w.arclength.empty() ? 0.0 : w.arclength.back();
+    if (how == WalkEnd::min_step) end_at(detail::end_reason(failure, last.value, walkers_), last, last_s);
+    if (how == WalkEnd::max_points) end_at("the family has more than the most points followed", last, last_s);
+    return w;
+  }
+
+  // A corrected start with its tangent, its parameter component of sign `direction` (or, for
+  // a start with a preferred direction `toward`, along it).
+  std::optional<detail::GaitPoint> start_point(const GaitSystem<Walkers>& system, const Eigen::VectorXd& x0,
+                                               const Eigen::VectorXd& normal,
+                                               const Eigen::VectorXd& toward) const {
+    auto c = correct(system, x0, x0, normal, o_.continuation);
+    if (!c) return std::nullopt;
+    Eigen::VectorXd t = kernel_vector(c->second.jacobian, system.size() - 1, 1.0);
+    if (t.dot(toward) < 0.0) t = -t;
+    return detail::GaitPoint{c->first, c->second, t};
+  }
+
+  bool on_existing(FamilyKind kind, const Eigen::VectorXd& x) const {
+    for (const Branch& b : result_.branches) {
+      if (b.kind == kind && detail::on_branch(b, x)) return true;
+    }
+    return false;
+  }
+
+  // Appends a branch made of the walk backward (reversed), the start, and the walk forward.
+  int add_branch(FamilyKind kind, int parent, const detail::GaitPoint& start, Walk backward, Walk forward) {
+    Branch branch;
+    branch.kind = kind;
+    branch.parameter = o_.parameter;
+    branch.parent = parent;
+    const int index = static_cast<int>(result_.branches.size());
+    const double offset = backward.arclength.empty() ? 0.0 : backward.arclength.back();
+    const auto add = [&](const detail::GaitPoint& p, double s, double orient) {
+      branch.points.push_back(sample_of(p.value, s));
+      branch.x.push_back(p.x);
+      branch.tangents.push_back(orient * p.tangent);
+    };
+    for (std::size_t i = backward.points.size(); i-- > 0;)
+      add(backward.points[i], offset - backward.arclength[i], -1.0);
+    add(start, offset, 1.0);
+    for (std::size_t i = 0; i < forward.points.size(); ++i)
+      add(forward.points[i], offset + forward.arclength[i], 1.0);
+    const auto record = [&](Walk& w, double sign) {
+      for (auto& [b, at] : w.events) {
+        b.branch = index;
+        b.at.arclength = offset + sign * b.at.arclength;
+        result_.bifurcations.push_back(b);
+        located_.push_back(at);
+      }
+    };
+    record(backward, -1.0);
+    record(forward, 1.0);
+    result_.branches.push_back(std::move(branch));
+    return index;
+  }
+
+  int follow_both_ways(const GaitSystem<Walkers>& system, const Eigen::VectorXd& x0, int parent) {
+    if (on_existing(system.kind, x0)) return -1;
+    const Eigen::Index qi = system.size() - 1;
+    Eigen::VectorXd fix_q = Eigen::VectorXd::Zero(system.size());
+    fix_q(qi) = 1.0;
+    auto start = start_point(system, x0, fix_q, fix_q);
+    if (!start) return -1;
+    Walk forward = walk(system, *start);
+    detail::GaitPoint reversed = *start;
+    reversed.tangent = -reversed.tangent;
+    Walk backward = walk(system, reversed);
+    return add_branch(system.kind, parent, *start, std::move(backward), std::move(forward));
+  }
+
+  void asymmetric_from_branch_point(const LocatedPoint& at, int parent) {
+    const GaitSystem<Walkers> system = system_of(FamilyKind::asymmetric);
+    const Eigen::VectorXd x_bp =
+        detail::convert_unknowns(at.x, FamilyKind::symmetric, FamilyKind::asymmetric);
+    Eigen::VectorXd e_vy = Eigen::VectorXd::Zero(3);
+    e_vy(1) = 1.0;
+    std::array<std::optional<detail::GaitPoint>, 2> halves;
+    for (int side = 0; side < 2; ++side) {
+      const double sign = side == 0 ? 1.0 : -1.0;
+      Eigen::VectorXd x0 = x_bp;
+      x0(1) = sign * o_.branch_offset;
+      if (on_existing(FamilyKind::asymmetric, x0)) return;
+      halves[side] = start_point(system, x0, e_vy, sign * e_vy);
+      if (!halves[side]) return;
+    }
+    // The crossing itself, as the asymmetric system's point between the halves.
+    auto c = correct(system, x_bp, x_bp, halves[0]->tangent, o_.continuation);
+    if (!c) return;
+    const detail::GaitPoint middle{c->first, c->second, halves[0]->tangent};
+    Walk forward = walk(system, *halves[0]);
+    Walk backward = walk(system, *halves[1]);
+    // Each half starts branch_offset away from the crossing: put the half's start first.
+    const auto prepend = [&](Walk& w, const detail::GaitPoint& p) {
+      const double d = (p.x - middle.x).norm();
+      for (double& s : w.arclength) s += d;
+      for (auto& e : w.events) e.first.at.arclength += d;
+      w.points.insert(w.points.begin(), p);
+      w.arclength.insert(w.arclength.begin(), d);
+    };
+    prepend(forward, *halves[0]);
+    prepend(backward, *halves[1]);
+    add_branch(FamilyKind::asymmetric, parent, middle, std::move(backward), std::move(forward));
+  }
+
+  void period_two_from_flip(const LocatedPoint& at, FamilyKind family, int parent) {
+    const GaitSystem<Walkers> system = system_of(FamilyKind::period_two);
+    const Eigen::VectorXd x_f = detail::convert_unknowns(at.x, family, FamilyKind::asymmetric);
+    const Eigen::VectorXd t_f = detail::convert_unknowns(at.tangent, family, FamilyKind::asymmetric);
+    const GaitValue v = system_of(FamilyKind::asymmetric).evaluate(x_f);
+    if (!v.ok) return;
+    const Eigenpairs e = eigenpairs(v.map_jacobian);
+    const int i = std::abs(e.values[0] + 1.0) < std::abs(e.values[1] + 1.0) ? 0 : 1;
+    Eigen::VectorXd n = Eigen::VectorXd::Zero(3);
+    n.head<2>() = e.vectors.col(i).real().normalized();
+    n -= n.dot(t_f) * t_f;
+    n.normalize();
+    const Eigen::VectorXd x0 = x_f + o_.flip_offset * n;
+    if (on_existing(FamilyKind::period_two, x0)) return;
+    auto start = start_point(system, x0, n, n);
+    if (!start) return;
+    // Also its other VLO: the orbit's second point lies on the family too.
+    Eigen::VectorXd other = start->x;
+    other(0) = start->value.stride.next.y;
+    other(1) = start->value.stride.next.vy;
+    if (on_existing(FamilyKind::period_two, other)) return;
+    add_branch(FamilyKind::period_two, parent, *start, Walk{}, walk(system, *start));
+  }
+
+  WalkSettings settings_;
+  double energy_;
+  FamilyOptions o_;
+  Walkers walkers_;
+  Families result_;
+  std::vector<LocatedPoint> located_; ///< where each of result_.bifurcations lies
+};
+
+} // namespace slipwalk
