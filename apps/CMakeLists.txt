@@ -1,5 +1,5 @@
 # Thin executables: parse arguments, call the library, report.
-foreach(app scan_grid find_fixed_points walk compare_scans)
+foreach(app scan_grid find_fixed_points walk compare_scans gait_atlas)
   add_executable(${app} ${app}.cpp)
   target_link_libraries(${app} PRIVATE slipwalk_cli)
   slipwalk_target_flags(${app})

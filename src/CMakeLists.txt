@@ -18,6 +18,8 @@ if(SLIPWALK_WITH_CVODE)
 endif()
 
 add_library(slipwalk_io STATIC
+  atlas_config.cpp
+  atlas_file.cpp
   config.cpp
   file_header.cpp
   fixed_points_file.cpp

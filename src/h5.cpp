@@ -127,7 +127,8 @@ void Writer::dimension(const std::string& name, std::span<const T> values, const
                        const std::string& long_name) {
   Id ds = create_dataset(name, native_type<T>(), {values.size()});
   check(H5Dwrite(ds.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), "write " + name);
-  check(H5DSset_scale(ds.get(), name.c_str()), "make " + name + " a dimension");
+  const std::string base = name.substr(name.find_last_of('/') + 1);
+  check(H5DSset_scale(ds.get(), base.c_str()), "make " + name + " a dimension");
   if (!units.empty()) write_attribute(ds.get(), "units", units);
   write_attribute(ds.get(), "long_name", long_name);
 }
@@ -148,6 +149,14 @@ Id Writer::variable(const std::string& name, const std::vector<std::string>& dim
   write_attribute(ds.get(), "long_name", long_name);
   if (!units.empty()) write_attribute(ds.get(), "units", units);
   return ds;
+}
+
+void Writer::group(const std::string& name) {
+  Id gcpl(check(H5Pcreate(H5P_GROUP_CREATE), "create group properties"), H5Pclose);
+  check(H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED),
+        "track creation order in " + name);
+  Id g(H5Gcreate2(file_.get(), name.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose);
+  check(g.get(), "create group " + name + " in " + path_);
 }
 
 void Writer::close() {

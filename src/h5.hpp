@@ -80,7 +80,7 @@ class Writer {
   /// Creates `path`, replacing anything there: callers write to a temporary name.
   explicit Writer(const std::string& path);
 
-  /// A dimension with a coordinate variable of the same name.
+  /// A dimension with a coordinate variable of the same name (in a group: its last part).
   template <class T>
   void dimension(const std::string& name, std::span<const T> values, const std::string& units,
                  const std::string& long_name);
@@ -90,6 +90,10 @@ class Writer {
   template <class T>
   Id variable(const std::string& name, const std::vector<std::string>& dims, std::span<const T> data,
               const std::string& long_name, const std::string& units = "");
+
+  /// A group `name` (then "name/variable" names a variable in it, and "name/dimension" a
+  /// dimension: netCDF-4 readers open each group as a dataset of its own).
+  void group(const std::string& name);
 
   hid_t root() const { return file_.get(); }
   const std::string& path() const { return path_; }

@@ -18,6 +18,12 @@ slipwalk_test(unit_tests SOURCES unit/grid.cpp unit/walker.cpp unit/config.cpp u
 slipwalk_test(numeric_tests SOURCES numeric/rk4_order.cpp numeric/event_location.cpp numeric/energy.cpp
                              numeric/stride_map.cpp)
 
+# Continuation of gait families and their bifurcations (the gait atlas).
+slipwalk_test(continuation_tests SOURCES numeric/continuation.cpp)
+slipwalk_test(gait_atlas_app_tests SOURCES apps/gait_atlas_app.cpp LIBRARIES slipwalk_h5)
+target_compile_definitions(gait_atlas_app_tests PRIVATE SLIPWALK_GAIT_ATLAS="$<TARGET_FILE:gait_atlas>")
+add_dependencies(gait_atlas_app_tests gait_atlas)
+
 slipwalk_test(regression_tests SOURCES regression/seed_subset.cpp)
 target_compile_definitions(regression_tests PRIVATE SLIPWALK_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 

@@ -58,6 +58,104 @@ constexpr std::string_view bifurcation_kind_name(BifurcationKind k) {
   return "unknown";
 }
 
+/// Why a family or a curve ends. The values are those written to files (`flag_values`).
+enum class EndReason : std::int8_t {
+  none = 0,                 ///< not an end: a bifurcation
+  range_start = 1,          ///< a parameter reaches the start of its range
+  range_end = 2,            ///< a parameter reaches the end of its range
+  reaches_l0 = 3,           ///< y* reaches l0: the stance leg is at rest length at the VLO
+  reaches_touchdown = 4,    ///< y* reaches l0 sin(alpha) with vy* <= 0: below it, no touchdown
+  stride_fails = 5,         ///< a stride fails (its status says how)
+  stencil_fails = 6,        ///< a stride of the derivatives' difference stencil fails
+  no_convergence = 7,       ///< the corrector does not converge at the smallest step
+  tangential_touchdown = 8, ///< the touchdown velocity goes to 0 and the map's derivative diverges
+  contact_sequence = 9,     ///< the stride's touchdowns and take-offs change
+  meets_period_one = 10,    ///< a period-two family meets the period-one family
+  closes = 11,              ///< it closes on itself
+  max_points = 12,          ///< it has more points than are followed
+  leaves_symmetric = 13,    ///< P_vy = 0 no longer holds on the symmetric family
+  strong_resonance = 14,    ///< a Neimark-Sacker pair becomes real (1:1 or 1:2 resonance)
+  stops_bounding = 15,      ///< the other eigenvalue leaves the unit circle: no stable gait beside it
+  end_unstable = 16,        ///< the gait at a family's end becomes unstable
+  diverges = 17,            ///< an eigenvalue exceeds kDivergingModulus
+};
+
+inline constexpr std::array<EndReason, 18> kEndReasons{EndReason::none,
+                                                       EndReason::range_start,
+                                                       EndReason::range_end,
+                                                       EndReason::reaches_l0,
+                                                       EndReason::reaches_touchdown,
+                                                       EndReason::stride_fails,
+                                                       EndReason::stencil_fails,
+                                                       EndReason::no_convergence,
+                                                       EndReason::tangential_touchdown,
+                                                       EndReason::contact_sequence,
+                                                       EndReason::meets_period_one,
+                                                       EndReason::closes,
+                                                       EndReason::max_points,
+                                                       EndReason::leaves_symmetric,
+                                                       EndReason::strong_resonance,
+                                                       EndReason::stops_bounding,
+                                                       EndReason::end_unstable,
+                                                       EndReason::diverges};
+
+/// A family is not followed beyond gaits with an eigenvalue of this modulus: there a touchdown
+/// becomes tangential (its vertical velocity goes to 0), the stride's sensitivity to its start
+/// diverges like 1 / vy, and the steps of the continuation shrink without end.
+inline constexpr double kDivergingModulus = 1e3;
+
+constexpr std::string_view end_reason_name(EndReason r) {
+  switch (r) {
+  case EndReason::none: return "none";
+  case EndReason::range_start: return "range_start";
+  case EndReason::range_end: return "range_end";
+  case EndReason::reaches_l0: return "reaches_l0";
+  case EndReason::reaches_touchdown: return "reaches_touchdown_height";
+  case EndReason::stride_fails: return "stride_fails";
+  case EndReason::stencil_fails: return "stencil_fails";
+  case EndReason::no_convergence: return "no_convergence";
+  case EndReason::tangential_touchdown: return "tangential_touchdown";
+  case EndReason::contact_sequence: return "contact_sequence_changes";
+  case EndReason::meets_period_one: return "meets_period_one";
+  case EndReason::closes: return "closes";
+  case EndReason::max_points: return "max_points";
+  case EndReason::leaves_symmetric: return "leaves_symmetric";
+  case EndReason::strong_resonance: return "strong_resonance";
+  case EndReason::stops_bounding: return "stops_bounding_stable_gaits";
+  case EndReason::end_unstable: return "end_becomes_unstable";
+  case EndReason::diverges: return "derivative_diverges";
+  }
+  return "unknown";
+}
+
+/// The sentence the JSON and the tables give for an end (its details follow it).
+constexpr std::string_view end_reason_text(EndReason r) {
+  switch (r) {
+  case EndReason::none: return "";
+  case EndReason::range_start: return "the parameter reaches the start of its range";
+  case EndReason::range_end: return "the parameter reaches the end of its range";
+  case EndReason::reaches_l0: return "y* reaches l0";
+  case EndReason::reaches_touchdown: return "y* reaches the touchdown height l0 sin(alpha) with vy* <= 0";
+  case EndReason::stride_fails: return "a stride fails";
+  case EndReason::stencil_fails: return "a stride of the derivatives' difference stencil fails";
+  case EndReason::no_convergence: return "the corrector does not converge at the smallest step";
+  case EndReason::tangential_touchdown: return "the touchdown becomes tangential";
+  case EndReason::contact_sequence: return "the contact sequence of the stride changes";
+  case EndReason::meets_period_one: return "the period-two family meets the period-one family";
+  case EndReason::closes: return "it closes on itself";
+  case EndReason::max_points: return "it has more points than are followed";
+  case EndReason::leaves_symmetric: return "vy* = 0 no longer holds on the symmetric family";
+  case EndReason::strong_resonance:
+    return "the eigenvalues on the unit circle become real (a strong resonance, where a fold or flip curve "
+           "begins)";
+  case EndReason::stops_bounding:
+    return "the other eigenvalue leaves the unit circle: no stable gait beside the curve";
+  case EndReason::end_unstable: return "the gait at the end becomes unstable";
+  case EndReason::diverges: return "an eigenvalue exceeds 1e3: the map's derivative diverges";
+  }
+  return "";
+}
+
 /// The determinant that vanishes at bifurcation `kind` (not `end`) of J = d(P^period)/dz:
 /// det(J - I) for folds and branch points, det(J + I) for flips, det(J) - 1 for
 /// Neimark-Sacker points.
@@ -97,6 +195,23 @@ inline double symmetric_branch_test(const GaitValue& v, const SymmetricNormal& s
 inline bool complex_pair(const Eigen::Matrix2d& j) {
   const double trace = j.trace();
   return trace * trace < 4.0 * j.determinant();
+}
+
+/// Positive while a curve of bifurcation `kind` bounds stable gaits, a function of J on the
+/// curve: for a Neimark-Sacker point the discriminant 4 det(J) - tr(J)^2 (the pair is
+/// complex); for a fold, branch point or flip, whose other eigenvalue is det(J) or -det(J),
+/// 1 - det(J)^2; for an end, 1 - (largest modulus)^2.
+inline auto stability_margin(BifurcationKind kind) {
+  return [kind](const Eigen::Matrix2d& j) {
+    switch (kind) {
+    case BifurcationKind::neimark_sacker: return 4.0 * j.determinant() - j.trace() * j.trace();
+    case BifurcationKind::end: {
+      const double m = eigenpairs(j).max_modulus;
+      return 1.0 - m * m;
+    }
+    default: return 1.0 - j.determinant() * j.determinant();
+    }
+  };
 }
 
 /// How close a gait is to a bifurcation: the smallest distance of an eigenvalue of J to +1,

@@ -181,6 +181,13 @@ std::optional<CurvePoint<Value>> locate_along(const System& system, const CurveP
   return point_along(system, from, s, o);
 }
 
+/// What a visitor of walk_curve makes of a step.
+enum class Step : std::int8_t {
+  accept,  ///< go on from the new point
+  shorter, ///< retry with half the step (the new point is not the curve's: another crossed it)
+  stop,    ///< the walk ends (at an end the visitor found, a bound, a closed loop)
+};
+
 /// How a walk along a curve stopped.
 enum class WalkEnd : std::int8_t {
   stopped,    ///< the visitor stopped it
@@ -189,10 +196,9 @@ enum class WalkEnd : std::int8_t {
 };
 
 /// Walks along the curve from `start`, in the direction of its tangent, with step control.
-/// Each accepted step goes to `visit(previous, next, step)`, which returns false to stop the
-/// walk (at an end it found, a bound, a closed loop). On WalkEnd::min_step, `failure` holds the
-/// value of the last failed evaluation (ok false where a stride failed, ok true where Newton
-/// did not converge or the tangent turned too far).
+/// Each step that corrects goes to `visit(previous, next, step)`, which says what to do (Step). On
+/// WalkEnd::min_step, `failure` holds the value of the last failed evaluation (ok false where a stride
+/// failed, ok true where Newton did not converge or the tangent turned too far).
 template <ContinuationSystem System, class Value, class Visit>
 WalkEnd walk_curve(const System& system, CurvePoint<Value> start, const ContinuationOptions& o, Visit visit,
                    Value& failure) {
@@ -204,12 +210,14 @@ WalkEnd walk_curve(const System& system, CurvePoint<Value> start, const Continua
       Value last{};
       auto next = point_along(system, here, ds, o, &last);
       if (next && next->tangent.dot(here.tangent) > std::cos(o.max_turn)) {
-        const double taken = ds;
-        // Quick corrections: the curve is smooth at this scale; grow the step.
-        ds = std::min(o.max_step, 1.5 * ds);
-        if (!visit(here, *next, taken)) return WalkEnd::stopped;
-        here = std::move(*next);
-        break;
+        const Step what = visit(here, *next, ds);
+        if (what == Step::stop) return WalkEnd::stopped;
+        if (what == Step::accept) {
+          // The curve is smooth at this scale: grow the step.
+          ds = std::min(o.max_step, 1.5 * ds);
+          here = std::move(*next);
+          break;
+        }
       }
       failure = next ? next->value : last;
       if (next) failure.ok = true; // a turn too sharp, not a failed stride

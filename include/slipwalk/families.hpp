@@ -77,12 +77,27 @@ inline GaitSample sample_of(const GaitValue& v, double arclength) {
 /// A located bifurcation, or an end of a family.
 struct Bifurcation {
   BifurcationKind kind = BifurcationKind::end;
-  std::string reason;
+  EndReason end = EndReason::none;           ///< for an end: why
+  Status status = Status::running;           ///< for an end where a stride fails: its status
+  std::string reason;                        ///< what happens there, in words, with the details
   FamilyKind family = FamilyKind::symmetric; ///< of the family it was located on
   int branch = -1;                           ///< that family's index
   GaitSample at;
   double test_value = 0.0; ///< the located test function's value (0 for ends)
 };
+
+/// Whether bifurcation b bounds stable gaits where it was located (see stability_margin).
+inline bool bounds_stable_gaits(const Bifurcation& b) {
+  Eigen::Matrix2d j = Eigen::Matrix2d::Zero();
+  // J is not kept, but its eigenvalues are, and the margins are functions of them.
+  const std::complex<double> l1 = b.at.eigenvalues[0];
+  const std::complex<double> l2 = b.at.eigenvalues[1];
+  const double trace = (l1 + l2).real();
+  const double det = (l1 * l2).real();
+  j << trace, -det, 1.0, 0.0; // the companion matrix: the same trace and determinant
+  if (b.kind == BifurcationKind::end) return b.at.stable;
+  return stability_margin(b.kind)(j) > 0.0;
+}
 
 /// A family of gaits in one parameter.
 struct Branch {
@@ -112,6 +127,8 @@ struct FamilyOptions {
   double branch_offset = 1e-4;
   double flip_offset = 1e-3;
   bool switch_branches = true; ///< follow the families born at branch points and flips
+  /// Only those born where a stable gait loses its stability (the region's curves need no others).
+  bool switch_only_at_stability_boundaries = false;
   int max_branches = 64;
   int max_points = 400; ///< of one family
 };
@@ -212,23 +229,55 @@ inline std::string format_number(double v) {
   return text;
 }
 
-/// Why a family ends where no further step succeeds, after `last`: the failure, and what the
-/// last gait's stride shows (its height near l0, a touchdown that only just happens).
-template <class Walkers>
-std::string end_reason(const GaitValue& failure, const GaitValue& last, const Walkers& walkers) {
-  std::string why = failure.ok ? "the corrector does not converge below the smallest step"
-                    : failure.status == Status::ok
-                        ? "a stride of the derivatives' stencil fails"
-                        : "a stride fails: " + std::string(status_name(failure.status));
-  const double l0 = last.settings.model.leg_length;
-  if (l0 - last.z.y < 1e-4) return "y* reaches l0 (" + why + ")";
-  const StrideEvents e = stride_events(last.settings, last.energy, last.z, walkers);
-  const double modulus = eigenpairs(last.map_jacobian).max_modulus;
-  if (e.status == Status::ok && std::fabs(e.touchdown_vy) < 1e-2) {
-    return "the touchdown becomes tangential (vy = " + format_number(e.touchdown_vy) +
-           " m/s at touchdown, |lambda| = " + format_number(modulus) + "): " + why;
+/// Why something ends, as the files and the words report it.
+struct Ending {
+  EndReason end = EndReason::none;
+  Status status = Status::running;
+  std::string detail; ///< appended to end_reason_text in the words
+
+  std::string words() const {
+    std::string w(end_reason_text(end));
+    if (end == EndReason::stride_fails) w += ": " + std::string(status_name(status));
+    return detail.empty() ? w : w + " (" + detail + ")";
   }
-  return why;
+};
+
+/// Why a walk along a curve ended where no further step succeeded: `failure` is the value of
+/// the last failed evaluation (walk_curve).
+template <class Value>
+Ending failure_ending(const Value& failure) {
+  if (failure.ok) return {EndReason::no_convergence, Status::running, {}};
+  if (failure.status == Status::ok) return {EndReason::stencil_fails, Status::running, {}};
+  return {EndReason::stride_fails, failure.status, {}};
+}
+
+/// What the stride of a family's gait `g` at its end shows, if anything: its height at l0, or
+/// a touchdown that only just happens (and the sensitivity it causes).
+template <class Walkers>
+std::optional<Ending> end_diagnosis(const GaitValue& g, const Walkers& walkers) {
+  if (g.settings.model.leg_length - g.z.y < 1e-4) {
+    return Ending{EndReason::reaches_l0, Status::running, "y* = " + format_number(g.z.y) + " m"};
+  }
+  const StrideEvents events = stride_events(g.settings, g.energy, g.z, walkers);
+  if (events.status == Status::ok && std::fabs(events.touchdown_vy) < 1e-2) {
+    return Ending{EndReason::tangential_touchdown, Status::running,
+                  "vy = " + format_number(events.touchdown_vy) + " m/s at touchdown, |lambda| = " +
+                      format_number(eigenpairs(g.map_jacobian).max_modulus)};
+  }
+  return std::nullopt;
+}
+
+/// Why a family ends where no further step succeeded after its gait `last`: the diagnosis of
+/// `last`, with the failure it causes, else the failure.
+template <class Walkers>
+Ending family_ending(const GaitValue& failure, const GaitValue& last, const Walkers& walkers) {
+  Ending e = failure_ending(failure);
+  if (std::optional<Ending> d = end_diagnosis(last, walkers)) {
+    d->status = e.status;
+    d->detail += "; " + e.words();
+    return *d;
+  }
+  return e;
 }
 
 } // namespace detail
@@ -242,14 +291,21 @@ class FamilyTracer {
                const Walkers& walkers = {})
       : settings_(settings), energy_(energy), o_(options), walkers_(walkers) {}
 
-  /// Follows the family through the fixed point z at the tracer's map point, unless it lies on
-  /// one followed already; symmetric where |vy| < kSymmetric. Returns its branch index or -1.
-  int follow(VloState z) {
+  /// Follows the family through the fixed point z at the tracer's map point with its
+  /// parameter at `value`, unless it lies on one followed already; symmetric where
+  /// |vy| < kSymmetric. Returns its branch index or -1.
+  int follow(VloState z, double value) {
     const FamilyKind kind = std::fabs(z.vy) < kSymmetric ? FamilyKind::symmetric : FamilyKind::asymmetric;
     const GaitSystem<Walkers> system = system_of(kind);
     if (kind == FamilyKind::symmetric) z.vy = 0.0;
-    return follow_both_ways(system, system.unknowns(z, settings_, energy_), -1);
+    WalkSettings s = settings_;
+    double e = energy_;
+    set_parameter(s, e, o_.parameter, value);
+    return follow_both_ways(system, system.unknowns(z, s, e), -1);
   }
+
+  /// The same at the tracer's own map point.
+  int follow(VloState z) { return follow(z, parameter_value(settings_, energy_, o_.parameter)); }
 
   /// Follows the families born on those followed so far (and on those, in turn).
   void switch_branches() {
@@ -258,6 +314,7 @@ class FamilyTracer {
       // Copies: following a family appends to both lists.
       const Bifurcation b = result_.bifurcations[i];
       const LocatedPoint at = located_[i];
+      if (o_.switch_only_at_stability_boundaries && !bounds_stable_gaits(b)) continue;
       if (b.kind == BifurcationKind::branch_point && b.family == FamilyKind::symmetric) {
         asymmetric_from_branch_point(at, b.branch);
       } else if (b.kind == BifurcationKind::branch_point && std::fabs(b.at.z.vy) < kSymmetric) {
@@ -293,6 +350,7 @@ class FamilyTracer {
   };
 
   Walk walk(const GaitSystem<Walkers>& system, const detail::GaitPoint& start) const {
+    using Point = detail::GaitPoint;
     Walk w;
     const Eigen::Index qi = system.size() - 1;
     const double scale = continuation_scale(o_.parameter);
@@ -304,150 +362,142 @@ class FamilyTracer {
     ContinuationOptions c = o_.continuation;
     c.max_points = o_.max_points;
     double s = 0.0;
-    const auto add_event = [&](BifurcationKind k, const std::string& reason, const detail::GaitPoint& p,
-                               double at_s, double value) {
-      Bifurcation b{k, reason, kind, -1, sample_of(p.value, at_s), value};
+    const auto add_event = [&](BifurcationKind k, const detail::Ending& e, const std::string& words,
+                               const Point& p, double at_s, double value) {
+      Bifurcation b{k, e.end, e.status, words, kind, -1, sample_of(p.value, at_s), value};
       w.events.push_back({b, LocatedPoint{p.x, p.tangent}});
     };
-    const auto end_at = [&](const std::string& reason, const detail::GaitPoint& p, double at_s) {
-      add_event(BifurcationKind::end, reason, p, at_s, 0.0);
+    const auto end_at = [&](const detail::Ending& e, const Point& p, double at_s) {
+      add_event(BifurcationKind::end, e, e.words(), p, at_s, 0.0);
     };
-    const auto test = [](BifurcationKind k) {
-      return [k](const detail::GaitPoint& p) { return determinant_test(k, p.value.map_jacobian); };
+    const auto determinant = [](BifurcationKind k) {
+      return [k](const Point& p) { return determinant_test(k, p.value.map_jacobian); };
     };
     // The symmetric family's branch-point factor, its normal oriented by the tangent (y, q).
-    const auto symmetric_branch = [](const detail::GaitPoint& p) {
+    const auto symmetric_branch = [](const Point& p) {
       const Eigen::Vector2d normal(-p.tangent(1), p.tangent(0));
       return symmetric_branch_test(p.value, symmetric_normal(p.value, normal));
     };
-    const auto q_of = [qi](const detail::GaitPoint& p) { return p.x(qi); };
-    const auto tangent_q = [qi](const detail::GaitPoint& p) { return p.tangent(qi); };
-    // Where f changes sign between a and b: the located point, appended as a family point too.
-    const auto locate = [&](const detail::GaitPoint& a, double step, double fa, double fb, auto f) {
-      return locate_along(system, a, step, fa, fb, f, c);
+    const auto q_of = [qi](const Point& p) { return p.x(qi); };
+    const auto tangent_q = [qi](const Point& p) { return p.tangent(qi); };
+    const auto height_margin = [](const Point& p) { return p.value.settings.model.leg_length - p.value.z.y; };
+    const auto touchdown_margin = [](const Point& p) {
+      return p.value.z.y - p.value.settings.model.leg_length * std::sin(p.value.settings.touchdown_angle);
     };
-    const detail::GaitPoint& first = start;
-    const auto visit = [&](const detail::GaitPoint& a, const detail::GaitPoint& b, double step) {
-      const auto along = [&](const detail::GaitPoint& p) { return s + a.tangent.dot(p.x - a.x); };
-      // Ends that can be located on the curve: the parameter's bound, y* at l0 or at the
-      // touchdown height. The first crossed (in arclength) ends the walk.
-      struct Bound {
-        double fa, fb;
-        std::function<double(const detail::GaitPoint&)> f;
-        std::string reason;
-      };
-      const auto height_margin = [](const detail::GaitPoint& p) {
-        return p.value.settings.model.leg_length - p.value.z.y;
-      };
-      const auto touchdown_margin = [](const detail::GaitPoint& p) {
-        return p.value.z.y - p.value.settings.model.leg_length * std::sin(p.value.settings.touchdown_angle);
-      };
-      std::vector<Bound> bounds;
-      if (q_of(b) > q_max) {
-        bounds.push_back({q_max - q_of(a), q_max - q_of(b),
-                          [&](const detail::GaitPoint& p) { return q_max - q_of(p); },
-                          std::string(parameter_name(o_.parameter)) + " reaches the end of its range"});
-      }
-      if (q_of(b) < q_min) {
-        bounds.push_back({q_of(a) - q_min, q_of(b) - q_min,
-                          [&](const detail::GaitPoint& p) { return q_of(p) - q_min; },
-                          std::string(parameter_name(o_.parameter)) + " reaches the start of its range"});
-      }
-      if (height_margin(b) <= 0.0)
-        bounds.push_back({height_margin(a), height_margin(b), height_margin, "y* reaches l0"});
-      // Below the touchdown height a VLO with vy <= 0 never touches down (its guard never
-      // becomes positive); rising, it does, so that is no end.
-      if (touchdown_margin(b) <= 0.0 && b.value.z.vy <= 0.0) {
-        bounds.push_back({touchdown_margin(a), touchdown_margin(b), touchdown_margin,
-                          "y* reaches the touchdown height l0 sin(alpha)"});
-      }
-      std::optional<detail::GaitPoint> end_point;
-      std::string end_reason;
-      for (const Bound& bound : bounds) {
-        auto p = locate(a, step, bound.fa, bound.fb, bound.f);
+    const Point& first = start;
+    const auto visit = [&](const Point& a, const Point& b, double step) {
+      const auto along = [&](const Point& p) { return s + a.tangent.dot(p.x - a.x); };
+      // Ends located on the curve (a bound of the parameter, y* at l0 or at the touchdown
+      // height): the first crossed ends the walk.
+      std::optional<Point> end_point;
+      EndReason end_reason = EndReason::none;
+      const auto bound = [&](EndReason r, double fa, double fb, auto f) {
+        if (fb > 0.0) return;
+        auto p = locate_along(system, a, step, fa, fb, f, c);
         if (p && (!end_point || along(*p) < along(*end_point))) {
           end_point = std::move(p);
-          end_reason = bound.reason;
+          end_reason = r;
         }
+      };
+      bound(EndReason::range_end, q_max - q_of(a), q_max - q_of(b),
+            [&](const Point& p) { return q_max - q_of(p); });
+      bound(EndReason::range_start, q_of(a) - q_min, q_of(b) - q_min,
+            [&](const Point& p) { return q_of(p) - q_min; });
+      bound(EndReason::reaches_l0, height_margin(a), height_margin(b), height_margin);
+      // Below the touchdown height a VLO with vy <= 0 never touches down (its guard never
+      // becomes positive); rising, it does, so that is no end.
+      if (b.value.z.vy <= 0.0) {
+        bound(EndReason::reaches_touchdown, touchdown_margin(a), touchdown_margin(b), touchdown_margin);
       }
       if (b.value.stride.touchdowns != touchdowns || b.value.stride.takeoffs != takeoffs) {
-        end_at("the contact sequence changes (" + std::to_string(b.value.stride.touchdowns) +
-                   " touchdowns, " + std::to_string(b.value.stride.takeoffs) + " take-offs a stride)",
+        end_at({EndReason::contact_sequence, Status::running,
+                std::to_string(b.value.stride.touchdowns) + " touchdowns, " +
+                    std::to_string(b.value.stride.takeoffs) + " take-offs a stride"},
                a, s);
-        return false;
+        return Step::stop;
       }
       if (kind == FamilyKind::period_two &&
           std::max(std::fabs(b.value.stride.next.y - b.value.z.y),
                    std::fabs(b.value.stride.next.vy - b.value.z.vy)) < kSameFamily) {
-        end_at("the period-two family meets the period-one family", b, s + step);
         w.points.push_back(b);
         w.arclength.push_back(s + step);
-        return false;
+        end_at({EndReason::meets_period_one, Status::running, {}}, b, s + step);
+        return Step::stop;
       }
+      if (const double m = eigenpairs(b.value.map_jacobian).max_modulus; m > kDivergingModulus) {
+        const std::optional<detail::Ending> d = detail::end_diagnosis(a.value, walkers_);
+        end_at(d ? *d
+                 : detail::Ending{EndReason::diverges, Status::running,
+                                  "|lambda| = " + detail::format_number(m)},
+               a, s);
+        return Step::stop;
+      }
+      // An asymmetric family crosses the symmetric one only at isolated branch points; a point
+      // on it is a jump onto the symmetric family.
+      if (kind == FamilyKind::asymmetric && std::fabs(b.value.z.vy) < kSymmetric) return Step::shorter;
       if (kind == FamilyKind::symmetric &&
           b.value.fixed_point_residual.cwiseAbs().maxCoeff() > 1e3 * c.tolerance) {
-        end_at("vy* = 0 no longer holds on the symmetric family", a, s);
-        return false;
+        end_at({EndReason::leaves_symmetric, Status::running, {}}, a, s);
+        return Step::stop;
       }
       // Bifurcations: sign changes of the test functions, each located, those before an end kept.
-      const detail::GaitPoint& limit = end_point ? *end_point : b;
-      const double limit_s = along(limit);
-      const auto check = [&](BifurcationKind k, auto f, const std::string& reason) {
+      const double limit_s = end_point ? along(*end_point) : s + step;
+      const auto check = [&](BifurcationKind k, auto f, const char* words) {
         const double fa = f(a);
         const double fb = f(b);
         if ((fa > 0.0) == (fb > 0.0) || fa == 0.0) return;
-        auto p = locate(a, step, fa, fb, f);
+        auto p = locate_along(system, a, step, fa, fb, f, c);
         if (!p || along(*p) > limit_s) return;
-        if (k == BifurcationKind::neimark_sacker && !complex_pair(p->value.map_jacobian)) return;
+        const Eigen::Matrix2d& j = p->value.map_jacobian;
+        if (k == BifurcationKind::neimark_sacker && !complex_pair(j)) return; // a neutral saddle
         // A sign change that is not a zero of the determinant is a test function's jump where
         // the map's derivatives are no longer resolved (at a family's singular end).
-        const Eigen::Matrix2d& j = p->value.map_jacobian;
-        if (std::fabs(determinant_test(k, j)) > 1e-6 * (1.0 + j.squaredNorm())) return;
-        add_event(k, reason, *p, along(*p), determinant_test(k, p->value.map_jacobian));
+        if (std::fabs(determinant_test(k, j)) > 1e-6 * (1.0 + j.norm())) return;
+        add_event(k, {}, words, *p, along(*p), determinant_test(k, j));
       };
-      const bool turned = (tangent_q(a) > 0.0) != (tangent_q(b) > 0.0);
       // A fold is located on det(J - I), which changes sign there with the tangent's parameter
       // component (for the symmetric family through its factor n_y).
+      const bool turned = (tangent_q(a) > 0.0) != (tangent_q(b) > 0.0);
       if (turned)
-        check(BifurcationKind::fold, test(BifurcationKind::fold),
+        check(BifurcationKind::fold, determinant(BifurcationKind::fold),
               "a real eigenvalue through +1; the family turns back");
       if (kind == FamilyKind::symmetric) {
         check(BifurcationKind::branch_point, symmetric_branch,
               "a real eigenvalue through +1 without a turn: asymmetric gaits cross the symmetric family");
       } else if (!turned) {
-        check(BifurcationKind::branch_point, test(BifurcationKind::branch_point),
+        check(BifurcationKind::branch_point, determinant(BifurcationKind::branch_point),
               "a real eigenvalue through +1 without a turn: another family crosses this one");
       }
-      check(BifurcationKind::flip, test(BifurcationKind::flip),
+      check(BifurcationKind::flip, determinant(BifurcationKind::flip),
             "a real eigenvalue through -1: a period-two family is born");
-      check(BifurcationKind::neimark_sacker, test(BifurcationKind::neimark_sacker),
+      check(BifurcationKind::neimark_sacker, determinant(BifurcationKind::neimark_sacker),
             "a complex pair through the unit circle");
       if (end_point) {
-        const double at = along(*end_point);
         w.points.push_back(*end_point);
-        w.arclength.push_back(at);
-        end_at(end_reason, *end_point, at);
-        return false;
+        w.arclength.push_back(limit_s);
+        end_at({end_reason, Status::running, {}}, *end_point, limit_s);
+        return Step::stop;
       }
       // Closed on itself: the start lies within this step, on the curve.
       if (w.points.size() > 2) {
         const double ahead = a.tangent.dot(first.x - a.x);
-        if (ahead > 0.0 && ahead <= step && (first.x - a.x - ahead * a.tangent).norm() < 1e-3 * step) {
-          end_at("the family closes on itself", a, s);
-          return false;
+        if (ahead > 0.0 && ahead <= step && (first.x - a.x - ahead * a.tangent).norm() < kSameFamily &&
+            a.tangent.dot(first.tangent) > 0.9) {
+          end_at({EndReason::closes, Status::running, {}}, a, s);
+          return Step::stop;
         }
       }
       s += step;
       w.points.push_back(b);
       w.arclength.push_back(s);
-      return true;
+      return Step::accept;
     };
     GaitValue failure;
     const WalkEnd how = walk_curve(system, start, c, visit, failure);
-    const detail::GaitPoint& last = w.points.empty() ? start : w.points.back();
+    const Point& last = w.points.empty() ? start : w.points.back();
     const double last_s = w.arclength.empty() ? 0.0 : w.arclength.back();
-    if (how == WalkEnd::min_step) end_at(detail::end_reason(failure, last.value, walkers_), last, last_s);
-    if (how == WalkEnd::max_points) end_at("the family has more than the most points followed", last, last_s);
+    if (how == WalkEnd::min_step) end_at(detail::family_ending(failure, last.value, walkers_), last, last_s);
+    if (how == WalkEnd::max_points) end_at({EndReason::max_points, Status::running, {}}, last, last_s);
     return w;
   }
 
@@ -527,9 +577,8 @@ class FamilyTracer {
       const double sign = side == 0 ? 1.0 : -1.0;
       Eigen::VectorXd x0 = x_bp;
       x0(1) = sign * o_.branch_offset;
-      if (on_existing(FamilyKind::asymmetric, x0)) return;
       halves[side] = start_point(system, x0, e_vy, sign * e_vy);
-      if (!halves[side]) return;
+      if (!halves[side] || on_existing(FamilyKind::asymmetric, halves[side]->x)) return;
     }
     // The crossing itself, as the asymmetric system's point between the halves.
     auto c = correct(system, x_bp, x_bp, halves[0]->tangent, o_.continuation);
@@ -563,9 +612,8 @@ class FamilyTracer {
     n -= n.dot(t_f) * t_f;
     n.normalize();
     const Eigen::VectorXd x0 = x_f + o_.flip_offset * n;
-    if (on_existing(FamilyKind::period_two, x0)) return;
     auto start = start_point(system, x0, n, n);
-    if (!start) return;
+    if (!start || on_existing(FamilyKind::period_two, start->x)) return;
     // Also its other VLO: the orbit's second point lies on the family too.
     Eigen::VectorXd other = start->x;
     other(0) = start->value.stride.next.y;

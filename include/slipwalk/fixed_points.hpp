@@ -6,14 +6,18 @@
 /// (|dx2 - dx1|, |y1 - y0|, |y2 - y1| all below 1 mm); Newton refines each from its start
 /// (y0, 0). At one (E, alpha): symmetric gaits (vy* = 0) by bracketing y1 - y0 along vy = 0
 /// over y in (l0 sin(alpha), l0), asymmetric ones by Newton from a coarse grid of starts, and
-/// any guesses the user gives. Either way starts that reach the same gait are merged.
+/// any guesses the user gives. Either way starts that reach the same gait are merged, with a
+/// distance that widens near a bifurcation, where Newton's points of one gait spread out.
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
 
+#include <slipwalk/bifurcations.hpp>
 #include <slipwalk/scan.hpp>
 #include <slipwalk/stride_map.hpp>
 
@@ -35,33 +39,111 @@ inline bool meets_seed_criterion(const ScanResults& r, std::int64_t n, const See
          std::fabs(y[2] - y[1]) < c.height;
 }
 
-/// Two converged fixed points are the same gait when (E, alpha) are equal and z* agree to this.
+/// Two converged fixed points at one (E, alpha) are the same gait when their z* agree to within
+/// kSameGait plus the uncertainty of each (merge_uncertainty).
 inline constexpr double kSameGait = 1e-7; ///< [m, m/s]
 
-inline bool same_gait(const FixedPoint& a, const FixedPoint& b) {
-  return a.energy == b.energy && a.alpha == b.alpha && std::fabs(a.z.y - b.z.y) < kSameGait &&
-         std::fabs(a.z.vy - b.z.vy) < kSameGait;
+/// How far a converged Newton point may lie from the fixed point it approximates: to first
+/// order |(J - I)^-1 (P(z) - z)| <= sqrt(2) max|P(z) - z| / sigma_min(J - I) [m, m/s]. Near an
+/// eigenvalue of +1 (a fold, a branch point) sigma_min is small, the residual is flat along the
+/// eigenvector, and Newton may stop anywhere in that valley below its tolerance: this is the
+/// valley's width.
+inline double merge_uncertainty(const FixedPoint& g) {
+  const Eigen::JacobiSVD<Eigen::Matrix2d> svd(g.jacobian - Eigen::Matrix2d::Identity());
+  const double sigma = svd.singularValues()(1);
+  return sigma > 0.0 ? std::sqrt(2.0) * g.residual / sigma : std::numeric_limits<double>::infinity();
 }
 
+inline bool same_gait(const FixedPoint& a, const FixedPoint& b) {
+  const double d = kSameGait + merge_uncertainty(a) + merge_uncertainty(b);
+  return a.energy == b.energy && a.alpha == b.alpha && std::fabs(a.z.y - b.z.y) < d &&
+         std::fabs(a.z.vy - b.z.vy) < d;
+}
+
+/// Whether a gait lies near a bifurcation: an eigenvalue within kNearBifurcation of +1, -1, or
+/// for a complex pair of the unit circle (bifurcations.hpp). Its stability may then change, or
+/// it may meet another gait, within a small change of the parameters.
+inline bool near_bifurcation(const FixedPoint& g) {
+  return bifurcation_distance(g.eig.values) < kNearBifurcation;
+}
+
+/// The residual Newton polishes a gait near a bifurcation to (see refine_and_merge) [m, m/s].
+inline constexpr double kPolishTolerance = 1e-13;
+
 /// Refines each start (in parallel, OpenMP) and returns for each the index of its gait in
-/// `gaits` (appended in start order, so the result is the same for any thread count), or -1.
+/// `gaits` (appended in the order of their first start, so the result is the same for any
+/// thread count), or -1.
+///
+/// One answer per gait, also near a bifurcation: a converged point near one (near_bifurcation)
+/// is refined on to kPolishTolerance, which narrows its merge_uncertainty by that factor, so
+/// that two gaits close to a branch point or fold (1e-5 apart at 1e-6 from it) are told apart
+/// while the many points Newton leaves in one flat valley are not. Points are then merged by
+/// same_gait, the most certain first: each joins the first gait it is the same as, so a point
+/// of a wide valley cannot join two gaits into one.
 template <class Walkers, class SettingsOf>
 std::vector<int> refine_and_merge(const std::vector<VloState>& starts, const std::vector<double>& energies,
                                   SettingsOf settings_of, const NewtonOptions& newton, const Walkers& walkers,
                                   std::vector<FixedPoint>& gaits) {
   const auto n = static_cast<std::int64_t>(starts.size());
   std::vector<FixedPoint> refined(n);
+  NewtonOptions polish = newton;
+  polish.tolerance = std::min(newton.tolerance, kPolishTolerance);
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t i = 0; i < n; ++i) {
     refined[i] = refine_fixed_point(settings_of(i), energies[i], starts[i], newton, walkers);
+    if (refined[i].converged && near_bifurcation(refined[i])) {
+      const FixedPoint finer = refine_fixed_point(settings_of(i), energies[i], refined[i].z, polish, walkers);
+      // Where P's own rounding keeps the residual above the polish tolerance, the first stays.
+      if (finer.converged) refined[i] = finer;
+    }
   }
-  std::vector<int> which(n, -1);
+  // Candidates in order of certainty (then of their start), the gaits given first of all.
+  std::vector<const FixedPoint*> points;
+  std::vector<std::int64_t> first_start;
+  for (const FixedPoint& g : gaits) {
+    points.push_back(&g);
+    first_start.push_back(-1);
+  }
+  std::vector<std::int64_t> order;
+  std::vector<double> uncertainty(n, 0.0);
   for (std::int64_t i = 0; i < n; ++i) {
     if (!refined[i].converged) continue;
-    const auto same = std::find_if(gaits.begin(), gaits.end(),
-                                   [&](const FixedPoint& g) { return same_gait(g, refined[i]); });
-    which[i] = static_cast<int>(same - gaits.begin());
-    if (same == gaits.end()) gaits.push_back(refined[i]);
+    uncertainty[i] = merge_uncertainty(refined[i]);
+    order.push_back(i);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::int64_t a, std::int64_t b) { return uncertainty[a] < uncertainty[b]; });
+  std::vector<int> cluster(n, -1);
+  for (std::int64_t i : order) {
+    const auto same = std::find_if(points.begin(), points.end(),
+                                   [&](const FixedPoint* g) { return same_gait(*g, refined[i]); });
+    cluster[i] = static_cast<int>(same - points.begin());
+    if (same == points.end()) {
+      points.push_back(&refined[i]);
+      first_start.push_back(i);
+    } else if (first_start[cluster[i]] > i) {
+      first_start[cluster[i]] = i;
+    }
+  }
+  // New gaits in the order of their first start; each is its most certain point.
+  std::vector<int> renumber(points.size());
+  std::vector<int> fresh;
+  for (std::size_t c = 0; c < points.size(); ++c) {
+    if (first_start[c] < 0)
+      renumber[c] = static_cast<int>(c);
+    else
+      fresh.push_back(static_cast<int>(c));
+  }
+  std::stable_sort(fresh.begin(), fresh.end(), [&](int a, int b) { return first_start[a] < first_start[b]; });
+  std::vector<FixedPoint> added;
+  for (int c : fresh) {
+    renumber[c] = static_cast<int>(gaits.size() + added.size());
+    added.push_back(*points[c]);
+  }
+  gaits.insert(gaits.end(), added.begin(), added.end());
+  std::vector<int> which(n, -1);
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (cluster[i] >= 0) which[i] = renumber[cluster[i]];
   }
   return which;
 }

@@ -110,6 +110,9 @@ struct GaitSystem {
   std::vector<Parameter> parameters;
   DerivativeOptions derivatives;
   Walkers walkers;
+  /// Without them dP/dq is left zero (so are the residual's parameter columns): for callers
+  /// that want J alone, which costs fewer strides by differences.
+  bool parameter_derivatives = true;
 
   int state_size() const { return kind == FamilyKind::symmetric ? 1 : 2; }
   Eigen::Index size() const { return state_size() + static_cast<Eigen::Index>(parameters.size()); }
@@ -148,7 +151,9 @@ struct GaitSystem {
     GaitValue v;
     map_point(x, v.settings, v.energy, v.z);
     ParameterSet free;
-    for (Parameter p : parameters) free.set(index_of(p));
+    if (parameter_derivatives) {
+      for (Parameter p : parameters) free.set(index_of(p));
+    }
     const StrideDerivatives first = stride_derivatives(v.settings, v.energy, v.z, free, derivatives, walkers);
     v.stride = first.stride;
     v.status = first.stride.status;
@@ -185,7 +190,8 @@ struct GaitSystem {
       v.residual = Eigen::VectorXd::Constant(1, d.dot(f));
       v.jacobian = d.transpose() * m;
     } else {
-      v.residual = f;
+      v.residual.resize(2);
+      v.residual << f(0), f(1); // element by element: GCC 12 warns of a vector load from f wrongly
       v.jacobian = v.rows;
     }
     return v;

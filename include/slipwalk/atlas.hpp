@@ -1,0 +1,225 @@
+#pragma once
+/// \file
+/// The gait atlas: families of gaits in one parameter and the curves in two parameters that
+/// bound the regions of stable walking.
+///
+/// Families (families.hpp) are followed from starting fixed points: those found at one map
+/// point (fixed_points.hpp's point search), or given (from a fixed_points.h5). For a region of
+/// a parameter plane (p1, p2), the starts are the symmetric gaits found by bracketing along
+/// vy = 0 at `seed_points` values of p1 on each of `lines` values of p2 (including both ends
+/// of its range), and the families are followed in p1; asymmetric and period-two families join
+/// them where they are born. Every fold, flip, Neimark-Sacker and branch point located on them
+/// that bounds stable gaits, and every end of a family of stable gaits at y* = l0, is then
+/// followed in (p1, p2) over the region (boundaries.hpp), unless it lies on a curve followed
+/// already: each curve is reported once. The lines run in parallel; the curves one after the
+/// other, each with its test function's differences in parallel; every result is the same for
+/// any number of threads.
+#include <algorithm>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include <slipwalk/boundaries.hpp>
+#include <slipwalk/families.hpp>
+#include <slipwalk/fixed_points.hpp>
+
+namespace slipwalk {
+
+/// A starting gait at its map point.
+struct AtlasSeed {
+  WalkSettings settings;
+  double energy = 0.0; ///< [J]
+  VloState z;          ///< [m, m/s]
+};
+
+/// Families followed and the curves that bound their stable parts.
+struct Atlas {
+  Families families;
+  std::vector<BoundaryCurve> curves;
+};
+
+struct AtlasOptions {
+  FamilyOptions family;
+  CurveOptions curve;
+  int lines = 5;          ///< region: values of p2 at which families are followed
+  int seed_points = 8;    ///< region: values of p1 on each line where symmetric gaits are sought
+  int seed_samples = 200; ///< heights of the bracketing along vy = 0 at each
+};
+
+/// Called with (work done, total) while an atlas is made; returns false to stop it.
+using AtlasProgress = std::function<bool(std::int64_t, std::int64_t)>;
+
+namespace detail {
+
+/// Appends `more` to `all`, renumbering its branches.
+inline void append_families(Families& all, Families more) {
+  const int offset = static_cast<int>(all.branches.size());
+  for (Branch& b : more.branches) {
+    if (b.parent >= 0) b.parent += offset;
+    all.branches.push_back(std::move(b));
+  }
+  for (Bifurcation& b : more.bifurcations) {
+    b.branch += offset;
+    all.bifurcations.push_back(std::move(b));
+  }
+}
+
+/// Whether two seeds differ only in the parameter `free` and z: one tracer follows both.
+inline bool same_map_point_but(const AtlasSeed& a, const AtlasSeed& b, Parameter free) {
+  for (Parameter p : kParameters) {
+    if (p != free && parameter_value(a.settings, a.energy, p) != parameter_value(b.settings, b.energy, p))
+      return false;
+  }
+  return a.settings.rules == b.settings.rules && a.settings.dt == b.settings.dt &&
+         a.settings.max_stride_time == b.settings.max_stride_time &&
+         a.settings.locate_events == b.settings.locate_events;
+}
+
+} // namespace detail
+
+/// The families in `o.family.parameter` through the seeds: seeds that differ only in that
+/// parameter share a tracer (so a family through several of them is followed once), tracers
+/// run in parallel, and their families are numbered in the order of their first seeds.
+/// `progress` gets the tracers done of all.
+template <class Walkers = Rk4Walkers>
+Families follow_families(const std::vector<AtlasSeed>& seeds, const AtlasOptions& o,
+                         const AtlasProgress& progress = {}, const Walkers& walkers = {}) {
+  std::vector<std::vector<const AtlasSeed*>> groups;
+  for (const AtlasSeed& s : seeds) {
+    const auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& group) {
+      return detail::same_map_point_but(*group.front(), s, o.family.parameter);
+    });
+    if (g == groups.end()) {
+      groups.push_back({&s});
+    } else {
+      g->push_back(&s);
+    }
+  }
+  const auto n = static_cast<std::int64_t>(groups.size());
+  std::vector<Families> found(groups.size());
+  std::int64_t done = 0;
+  bool cancelled = false;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::int64_t i = 0; i < n; ++i) {
+    bool go = true;
+#pragma omp critical(slipwalk_atlas_progress)
+    go = !cancelled;
+    if (!go) continue;
+    const AtlasSeed& first = *groups[i].front();
+    FamilyTracer<Walkers> tracer(first.settings, first.energy, o.family, walkers);
+    for (const AtlasSeed* s : groups[i])
+      tracer.follow(s->z, parameter_value(s->settings, s->energy, o.family.parameter));
+    if (o.family.switch_branches) tracer.switch_branches();
+    found[i] = tracer.families();
+#pragma omp critical(slipwalk_atlas_progress)
+    {
+      ++done;
+      if (progress && !progress(done, n)) cancelled = true;
+    }
+  }
+  Families all;
+  for (Families& f : found) detail::append_families(all, std::move(f));
+  return all;
+}
+
+/// The map point of a located bifurcation: `base` (rules, map dt, ...) with every parameter
+/// as located, and its energy.
+inline std::pair<WalkSettings, double> map_point_of(const WalkSettings& base, const GaitSample& at) {
+  WalkSettings s = base;
+  double e = 0.0;
+  for (Parameter p : kParameters) set_parameter(s, e, p, at.parameter(p));
+  return {s, e};
+}
+
+/// Whether a curve is followed from bifurcation b: it bounds stable gaits (a Neimark-Sacker
+/// point, a fold, branch point or flip whose other eigenvalue lies inside the unit circle, or
+/// the end at y* = l0 of a family of stable gaits), on a family of period one (the curves of
+/// period-two families are not followed).
+inline bool starts_boundary(const Bifurcation& b) {
+  if (b.family == FamilyKind::period_two) return false;
+  if (b.kind == BifurcationKind::end && b.end != EndReason::reaches_l0) return false;
+  return bounds_stable_gaits(b);
+}
+
+/// The curves over `box` of the bifurcations of `families` (located with map points `base`)
+/// that bound stable gaits; each curve once.
+template <class Walkers = Rk4Walkers>
+std::vector<BoundaryCurve> follow_boundaries(const Families& families, const WalkSettings& base,
+                                             const ParameterBox& box, const CurveOptions& o,
+                                             const AtlasProgress& progress = {},
+                                             const Walkers& walkers = {}) {
+  std::vector<BoundaryCurve> curves;
+  const auto n = static_cast<std::int64_t>(families.bifurcations.size());
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (progress && !progress(i, n)) break;
+    const Bifurcation& b = families.bifurcations[i];
+    if (!starts_boundary(b)) continue;
+    const auto [settings, energy] = map_point_of(base, b.at);
+    const BifurcationSystem<Walkers> probe{
+        {settings, energy, b.family, {box.parameters[0], box.parameters[1]}, o.derivatives, walkers},
+        b.kind,
+        o.difference_step,
+        {}};
+    const Eigen::VectorXd x = curve_unknowns(probe, b);
+    if (std::any_of(curves.begin(), curves.end(),
+                    [&](const BoundaryCurve& c) { return on_boundary_curve(c, b.kind, b.family, x); })) {
+      continue;
+    }
+    std::optional<BoundaryCurve> c = follow_curve(settings, energy, b, box, o, walkers);
+    if (!c) continue;
+    c->origin = static_cast<int>(i);
+    curves.push_back(std::move(*c));
+  }
+  return curves;
+}
+
+/// The starts of a region's families: the symmetric gaits at `o.seed_points` values of p1 (the
+/// centres of equal subdivisions of its range) on each of `o.lines` values of p2 (its range
+/// divided evenly, both ends included), from `base` (its other parameters, rules and map dt).
+template <class Walkers = Rk4Walkers>
+std::vector<AtlasSeed> region_seeds(const WalkSettings& base, double energy, const ParameterBox& box,
+                                    const AtlasOptions& o, const Walkers& walkers = {}) {
+  const int lines = std::max(o.lines, 1);
+  const int points = std::max(o.seed_points, 1);
+  std::vector<std::vector<AtlasSeed>> found(static_cast<std::size_t>(lines) * points);
+  PointSearch symmetric_only;
+  symmetric_only.symmetric_samples = o.seed_samples;
+  symmetric_only.start_heights = 0;
+  symmetric_only.start_velocities = 0;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int k = 0; k < lines * points; ++k) {
+    const int line = k / points;
+    const int point = k % points;
+    WalkSettings s = base;
+    double e = energy;
+    const double p2 = lines == 1 ? box.min[1] : box.min[1] + (box.max[1] - box.min[1]) * line / (lines - 1);
+    const double p1 = box.min[0] + (box.max[0] - box.min[0]) * (point + 0.5) / points;
+    set_parameter(s, e, box.parameters[1], p2);
+    set_parameter(s, e, box.parameters[0], p1);
+    if (validate(s.model).empty() && e >= minimum_vlo_energy(s.model, s.touchdown_angle)) {
+      for (const FixedPoint& g : fixed_points_at(s, e, symmetric_only, NewtonOptions{}, walkers)) {
+        found[k].push_back({s, e, g.z});
+      }
+    }
+  }
+  std::vector<AtlasSeed> seeds;
+  for (auto& f : found) seeds.insert(seeds.end(), f.begin(), f.end());
+  return seeds;
+}
+
+/// Families from `seeds` in box's first parameter, and the curves bounding their stable gaits
+/// over `box` (p1 = o.family.parameter).
+template <class Walkers = Rk4Walkers>
+Atlas make_atlas(const std::vector<AtlasSeed>& seeds, const WalkSettings& base, const ParameterBox& box,
+                 const AtlasOptions& o, const Walkers& walkers = {}) {
+  Atlas atlas;
+  atlas.families = follow_families(seeds, o, {}, walkers);
+  atlas.curves = follow_boundaries(atlas.families, base, box, o.curve, {}, walkers);
+  return atlas;
+}
+
+} // namespace slipwalk

@@ -1,0 +1,344 @@
+#pragma once
+/// \file
+/// Two-parameter continuation of bifurcations: the curves in a parameter plane (alpha and the
+/// energy, say) along which a fold, flip, Neimark-Sacker or branch point persists. They bound
+/// the regions where a family's gaits are stable.
+///
+/// Each curve is the solution set of a bifurcation's defining system in the unknowns
+/// x = (y, [vy,] q_1, q_2) (gait_system.hpp's scaling):
+///
+///   fold            P(z) - z = 0,  det(J - I) = 0
+///   flip            P(z) - z = 0,  det(J + I) = 0
+///   neimark_sacker  P(z) - z = 0,  det(J) - 1 = 0     (while tr(J)^2 < 4 det(J))
+///
+/// and on the symmetric family, vy pinned at 0, the pinned residual with the factor of
+/// det(J - I) = n_y beta that belongs to the bifurcation (bifurcations.hpp):
+///
+///   fold            d . (g, k) = 0,  n_y = 0
+///   branch_point    d . (g, k) = 0,  beta = 0
+///
+/// (flips and Neimark-Sacker points of the symmetric family with their determinants as above),
+/// and where a family of stable gaits ends as y* reaches l0, the end's curve:
+///
+///   end             fixed-point residual = 0,  l0 - y = 0
+///
+/// The period-two family's with J = d(P o P)/dz. The gradient of the test function, whose
+/// entries are second derivatives of P, comes from forward differences of the test function
+/// over the unknowns, each from stride_derivatives' Jacobians at a moved point; these
+/// evaluations are independent, and run in parallel. The symmetric family's normal n is
+/// oriented along a reference that the walk moves with it, so that beta and n_y keep their
+/// sign from one point to the next.
+///
+/// A curve is followed both ways from its start until it leaves the parameter box (located
+/// on its edge), a stride fails, it stops bounding stable gaits, or it closes on itself.
+/// A Neimark-Sacker curve stops where its pair becomes real (a 1:1 or 1:2 resonance, where it
+/// meets a fold or flip curve); a fold, branch-point or flip curve where the other eigenvalue,
+/// det(J) or -det(J), leaves the unit circle (a gait on either side of the curve is then
+/// unstable); an end curve where the gait there becomes unstable. Each of these is located.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include <slipwalk/bifurcations.hpp>
+#include <slipwalk/continuation.hpp>
+#include <slipwalk/families.hpp>
+#include <slipwalk/gait_system.hpp>
+
+namespace slipwalk {
+
+/// A point of a bifurcation curve.
+struct CurveSample {
+  GaitSample gait;
+  double test = 0.0;     ///< the test function's value
+  double residual = 0.0; ///< max |F| of the whole defining system (P - z both components, test)
+};
+
+/// A bifurcation curve in two parameters.
+struct BoundaryCurve {
+  BifurcationKind kind = BifurcationKind::fold;
+  FamilyKind family = FamilyKind::symmetric;
+  std::array<Parameter, 2> parameters{Parameter::alpha, Parameter::energy};
+  std::vector<CurveSample> points; ///< in order of arclength
+  /// Why the curve ends before its first and after its last point.
+  std::array<EndReason, 2> ends{EndReason::none, EndReason::none};
+  std::array<Status, 2> end_status{Status::running, Status::running}; ///< where a stride fails
+  int origin = -1;                ///< the bifurcation it was started from (an index of the caller's)
+  std::vector<Eigen::VectorXd> x; ///< the unknowns at the points
+  std::vector<Eigen::VectorXd> tangents;
+};
+
+/// A rectangle of the parameter plane [their units].
+struct ParameterBox {
+  std::array<Parameter, 2> parameters{Parameter::alpha, Parameter::energy};
+  std::array<double, 2> min{};
+  std::array<double, 2> max{};
+};
+
+struct CurveOptions {
+  ContinuationOptions continuation;
+  DerivativeOptions derivatives;
+  double difference_step = 1e-5; ///< of the test function's gradient, in the scaled unknowns
+  int max_points = 400;          ///< of one walk
+};
+
+/// The defining system of a bifurcation curve (see the file comment).
+template <class Walkers = Rk4Walkers>
+struct BifurcationSystem {
+  GaitSystem<Walkers> gait; ///< with both parameters free
+  BifurcationKind kind = BifurcationKind::fold;
+  double difference_step = 1e-5;
+  /// The symmetric family's normal is oriented along this (moved along the curve by the walk).
+  mutable Eigen::VectorXd reference;
+
+  struct Value {
+    bool ok = false;
+    Status status = Status::running;
+    Eigen::VectorXd residual;
+    Eigen::MatrixXd jacobian;
+    GaitValue gait;
+    double test = 0.0;
+  };
+
+  Eigen::Index size() const { return gait.size(); }
+
+  double test(const GaitValue& v) const {
+    if (kind == BifurcationKind::end) return v.settings.model.leg_length - v.z.y;
+    if (gait.kind == FamilyKind::symmetric &&
+        (kind == BifurcationKind::fold || kind == BifurcationKind::branch_point)) {
+      const SymmetricNormal s = symmetric_normal(v, reference);
+      return kind == BifurcationKind::fold ? s.n(0) : symmetric_branch_test(v, s);
+    }
+    return determinant_test(kind, v.map_jacobian);
+  }
+
+  Value evaluate(const Eigen::VectorXd& x) const {
+    // The base point with dP/dq, and the moved ones for the gradient of the test function;
+    // only the symmetric tests need dP/dq at the moved points too.
+    const Eigen::Index n = size();
+    std::vector<GaitValue> values(n + 1);
+    GaitSystem<Walkers> moved = gait;
+    moved.parameter_derivatives = gait.kind == FamilyKind::symmetric;
+#pragma omp parallel for schedule(dynamic, 1) if (!omp_in_parallel_region())
+    for (Eigen::Index i = 0; i <= n; ++i) {
+      if (i == 0) {
+        values[0] = gait.evaluate(x);
+      } else {
+        Eigen::VectorXd xi = x;
+        xi(i - 1) += difference_step;
+        values[i] = moved.evaluate(xi);
+      }
+    }
+    Value v;
+    v.gait = values[0];
+    v.status = values[0].status;
+    for (const GaitValue& g : values) {
+      if (!g.ok) {
+        if (g.status != Status::ok) v.status = g.status;
+        return v;
+      }
+    }
+    v.test = test(values[0]);
+    const Eigen::Index m = values[0].residual.size();
+    v.residual.resize(m + 1);
+    v.residual << values[0].residual, v.test;
+    v.jacobian.resize(m + 1, n);
+    v.jacobian.topRows(m) = values[0].jacobian;
+    for (Eigen::Index i = 0; i < n; ++i) v.jacobian(m, i) = (test(values[i + 1]) - v.test) / difference_step;
+    v.ok = true;
+    return v;
+  }
+
+ private:
+  static bool omp_in_parallel_region() {
+#ifdef _OPENMP
+    return omp_in_parallel() != 0;
+#else
+    return true;
+#endif
+  }
+};
+
+namespace detail {
+
+/// Whether `x` lies on the curve through `xs` (unit tangents `ts`): on some segment, at the
+/// interpolant's point where the parameter coordinate that changes most along the segment
+/// equals x's, every unknown within `tolerance` of x's.
+inline bool on_curve(const std::vector<Eigen::VectorXd>& xs, const std::vector<Eigen::VectorXd>& ts,
+                     Eigen::Index first_parameter, const Eigen::VectorXd& x, double tolerance) {
+  for (std::size_t i = 0; i + 1 < xs.size(); ++i) {
+    const Eigen::VectorXd& xa = xs[i];
+    const Eigen::VectorXd& xb = xs[i + 1];
+    Eigen::Index c = first_parameter;
+    (xb - xa).tail(xa.size() - first_parameter).cwiseAbs().maxCoeff(&c);
+    c += first_parameter;
+    if ((x(c) - xa(c)) * (x(c) - xb(c)) > 0.0) continue;
+    if ((x - xa).cwiseAbs().maxCoeff() > (xb - xa).cwiseAbs().maxCoeff() + 0.1) continue;
+    const double h = (xb - xa).norm();
+    const double sign = xb(c) >= xa(c) ? 1.0 : -1.0;
+    double lo = 0.0;
+    double hi = 1.0;
+    for (int k = 0; k < 60; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      ((hermite(xa, ts[i], xb, ts[i + 1], h, mid)(c) - x(c)) * sign < 0.0 ? lo : hi) = mid;
+    }
+    if ((hermite(xa, ts[i], xb, ts[i + 1], h, 0.5 * (lo + hi)) - x).cwiseAbs().maxCoeff() < tolerance)
+      return true;
+  }
+  return false;
+}
+
+} // namespace detail
+
+/// Whether the unknowns x of a bifurcation of `kind` on a family of `family` lie on `curve`.
+inline bool on_boundary_curve(const BoundaryCurve& curve, BifurcationKind kind, FamilyKind family,
+                              const Eigen::VectorXd& x) {
+  if (curve.kind != kind || curve.family != family || curve.x.empty() || curve.x[0].size() != x.size())
+    return false;
+  return detail::on_curve(curve.x, curve.tangents, x.size() - 2, x, 1e-6);
+}
+
+/// The unknowns of bifurcation `b` (located on a family in one of `box`'s parameters) in the
+/// curve system of `box` at the map point (settings, energy).
+template <class Walkers>
+Eigen::VectorXd curve_unknowns(const BifurcationSystem<Walkers>& system, const Bifurcation& b) {
+  WalkSettings s = system.gait.settings;
+  double e = system.gait.energy;
+  for (Parameter p : kParameters) set_parameter(s, e, p, b.at.parameter(p));
+  return system.gait.unknowns(b.at.z, s, e);
+}
+
+/// Follows the curve of bifurcation `b` (not an end) over `box` from the map point
+/// (settings, energy) where b was located; none where its defining system cannot be solved
+/// there. Deterministic for any number of threads.
+template <class Walkers = Rk4Walkers>
+std::optional<BoundaryCurve> follow_curve(const WalkSettings& settings, double energy, const Bifurcation& b,
+                                          const ParameterBox& box, const CurveOptions& o,
+                                          const Walkers& walkers = {}) {
+  using Value = typename BifurcationSystem<Walkers>::Value;
+  using Point = CurvePoint<Value>;
+  BifurcationSystem<Walkers> system{
+      {settings, energy, b.family, {box.parameters[0], box.parameters[1]}, o.derivatives, walkers},
+      b.kind,
+      o.difference_step,
+      {}};
+  const Eigen::Index n = system.size();
+  const Eigen::Index q1 = n - 2;
+  const Eigen::VectorXd x0 = curve_unknowns(system, b);
+  if (b.family == FamilyKind::symmetric) {
+    // The normal at the start, oriented by its y part (or its first parameter's at a fold).
+    const GaitValue v = system.gait.evaluate(x0);
+    if (!v.ok) return std::nullopt;
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+    e(b.kind == BifurcationKind::fold ? 1 : 0) = 1.0;
+    system.reference = symmetric_normal(v, e).n;
+  }
+  // Fix the second parameter at the start: the point is then the one b located.
+  Eigen::VectorXd fix = Eigen::VectorXd::Zero(n);
+  fix(n - 1) = 1.0;
+  auto c = correct(system, x0, x0, fix, o.continuation);
+  if (!c) return std::nullopt;
+
+  BoundaryCurve curve;
+  curve.kind = b.kind;
+  curve.family = b.family;
+  curve.parameters = box.parameters;
+  const std::array<double, 2> q_min{box.min[0] / continuation_scale(box.parameters[0]),
+                                    box.min[1] / continuation_scale(box.parameters[1])};
+  const std::array<double, 2> q_max{box.max[0] / continuation_scale(box.parameters[0]),
+                                    box.max[1] / continuation_scale(box.parameters[1])};
+  ContinuationOptions co = o.continuation;
+  co.max_points = o.max_points;
+  const auto sample = [&](const Point& p, double s) {
+    const Eigen::Vector2d f = p.value.gait.fixed_point_residual;
+    return CurveSample{sample_of(p.value.gait, s), p.value.test,
+                       std::max(f.cwiseAbs().maxCoeff(), std::fabs(p.value.test))};
+  };
+  // Walks one way: the points after the start, their arclengths, and why it ended.
+  const auto walk = [&](Point start, std::vector<Point>& points, std::vector<double>& lengths) {
+    const Eigen::VectorXd reference = system.reference;
+    double s = 0.0;
+    detail::Ending why;
+    const Eigen::VectorXd first = start.x;
+    const auto margin = stability_margin(b.kind);
+    const auto visit = [&](const Point& a, const Point& bpt, double step) {
+      const auto along = [&](const Point& p) { return s + a.tangent.dot(p.x - a.x); };
+      std::optional<Point> end;
+      const auto bound = [&](EndReason r, double fa, double fb, auto f) {
+        if (fb > 0.0) return;
+        auto p = locate_along(system, a, step, fa, fb, f, co);
+        if (p && (!end || along(*p) < along(*end))) {
+          end = std::move(p);
+          why = {r, Status::running, {}};
+        }
+      };
+      for (int k = 0; k < 2; ++k) {
+        const Eigen::Index i = q1 + k;
+        bound(EndReason::range_end, q_max[k] - a.x(i), q_max[k] - bpt.x(i),
+              [&](const Point& p) { return q_max[k] - p.x(i); });
+        bound(EndReason::range_start, a.x(i) - q_min[k], bpt.x(i) - q_min[k],
+              [&](const Point& p) { return p.x(i) - q_min[k]; });
+      }
+      bound(b.kind == BifurcationKind::neimark_sacker ? EndReason::strong_resonance
+            : b.kind == BifurcationKind::end          ? EndReason::end_unstable
+                                                      : EndReason::stops_bounding,
+            margin(a.value.gait.map_jacobian), margin(bpt.value.gait.map_jacobian),
+            [&](const Point& p) { return margin(p.value.gait.map_jacobian); });
+      if (end) {
+        points.push_back(std::move(*end));
+        lengths.push_back(along(points.back()));
+        return Step::stop;
+      }
+      if (points.size() > 2) {
+        const double ahead = a.tangent.dot(first - a.x);
+        if (ahead > 0.0 && ahead <= step && (first - a.x - ahead * a.tangent).norm() < 1e-6) {
+          why = {EndReason::closes, Status::running, {}};
+          return Step::stop;
+        }
+      }
+      s += step;
+      points.push_back(bpt);
+      lengths.push_back(s);
+      if (b.family == FamilyKind::symmetric)
+        system.reference = symmetric_normal(bpt.value.gait, system.reference).n;
+      return Step::accept;
+    };
+    Value failure;
+    const WalkEnd how = walk_curve(system, std::move(start), co, visit, failure);
+    system.reference = reference;
+    if (how == WalkEnd::min_step) why = detail::failure_ending(failure);
+    if (how == WalkEnd::max_points) why = {EndReason::max_points, Status::running, {}};
+    return why;
+  };
+  const Eigen::VectorXd t = kernel_vector(c->second.jacobian, q1, 1.0);
+  const Point start{c->first, c->second, t};
+  std::vector<Point> forward;
+  std::vector<Point> backward;
+  std::vector<double> s_forward;
+  std::vector<double> s_backward;
+  const detail::Ending after = walk(start, forward, s_forward);
+  Point reversed = start;
+  reversed.tangent = -t;
+  const detail::Ending before = walk(reversed, backward, s_backward);
+  curve.ends = {before.end, after.end};
+  curve.end_status = {before.status, after.status};
+  const double offset = s_backward.empty() ? 0.0 : s_backward.back();
+  const auto add = [&](const Point& p, double s, double orient) {
+    curve.points.push_back(sample(p, s));
+    curve.x.push_back(p.x);
+    curve.tangents.push_back(orient * p.tangent);
+  };
+  for (std::size_t i = backward.size(); i-- > 0;) add(backward[i], offset - s_backward[i], -1.0);
+  add(start, offset, 1.0);
+  for (std::size_t i = 0; i < forward.size(); ++i) add(forward[i], offset + s_forward[i], 1.0);
+  return curve;
+}
+
+} // namespace slipwalk

@@ -1,0 +1,328 @@
+#include <slipwalk/io/atlas_config.hpp>
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <numbers>
+#include <sstream>
+#include <vector>
+
+#include <slipwalk/io/config.hpp>
+#include <slipwalk/io/error.hpp>
+
+namespace slipwalk {
+namespace {
+
+std::string at_line(const std::string& source, const toml::node& node) {
+  return source + ":" + std::to_string(node.source().begin.line) + ": ";
+}
+
+std::string number_text(double v) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  std::string text = buffer;
+  if (text.find_first_of(".en") == std::string::npos) text += ".0";
+  return text;
+}
+
+std::string toml_string(std::string_view text) {
+  std::string out(1, '"');
+  out += text;
+  out += '"';
+  return out;
+}
+
+/// One key of the file: how it is read into a spec and written from one. Every key is one
+/// entry, so the reader and the writer cannot disagree.
+struct Field {
+  std::string key; ///< "model.mass", "range.alpha.min", ...
+  std::function<void(AtlasSpec&, const toml::node&, const std::string& where)> read;
+  std::function<std::string(const AtlasSpec&)> write; ///< the value's TOML text
+};
+
+double number(const toml::node& n, const std::string& where, const std::string& key) {
+  if (auto v = n.as_floating_point()) return v->get();
+  if (auto v = n.as_integer()) return static_cast<double>(v->get());
+  throw Error(where + key + " must be a number");
+}
+
+std::string text(const toml::node& n, const std::string& where, const std::string& key) {
+  if (auto v = n.as_string()) return v->get();
+  throw Error(where + key + " must be a string");
+}
+
+int count(const toml::node& n, const std::string& where, const std::string& key) {
+  const auto v = n.as_integer();
+  if (!v || v->get() < 0 || v->get() > 100000)
+    throw Error(where + key + " must be an integer from 0 to 100000");
+  return static_cast<int>(v->get());
+}
+
+/// A number: `at(spec)` is its place in a spec, const or not.
+template <class At>
+Field number_field(const std::string& key, At at) {
+  return {key,
+          [key, at](AtlasSpec& s, const toml::node& n, const std::string& w) { at(s) = number(n, w, key); },
+          [at](const AtlasSpec& s) { return number_text(at(s)); }};
+}
+
+std::vector<Field> fields() {
+  std::vector<Field> f;
+  f.push_back(Field{
+      "mode", [](AtlasSpec& s, const toml::node& n, const std::string& w) { s.mode = text(n, w, "mode"); },
+      [](const AtlasSpec& s) { return toml_string(s.mode); }});
+  f.push_back(Field{"rules",
+                    [](AtlasSpec& s, const toml::node& n, const std::string& w) {
+                      try {
+                        s.settings.rules = parse_rules(text(n, w, "rules"));
+                      } catch (const Error& e) {
+                        throw Error(w + e.what());
+                      }
+                    },
+                    [](const AtlasSpec& s) { return toml_string(rules_name(s.settings.rules)); }});
+  f.push_back(number_field(
+      "map_dt", [](auto& s) -> auto& { return s.settings.dt; }));
+  f.push_back(
+      Field{"jacobian",
+            [](AtlasSpec& s, const toml::node& n, const std::string& w) {
+              try {
+                s.derivatives.method = parse_jacobian_method(text(n, w, "jacobian"));
+              } catch (const Error& e) {
+                throw Error(w + e.what());
+              }
+            },
+            [](const AtlasSpec& s) { return toml_string(jacobian_method_name(s.derivatives.method)); }});
+  f.push_back(number_field(
+      "difference_step", [](auto& s) -> auto& { return s.derivatives.difference_step; }));
+  f.push_back(number_field(
+      "energy", [](auto& s) -> auto& { return s.energy; }));
+  f.push_back(number_field(
+      "alpha", [](auto& s) -> auto& { return s.settings.touchdown_angle; }));
+  f.push_back(Field{"vary",
+                    [](AtlasSpec& s, const toml::node& n, const std::string& w) {
+                      try {
+                        s.vary = parse_parameter_name(text(n, w, "vary"));
+                      } catch (const Error& e) {
+                        throw Error(w + e.what());
+                      }
+                    },
+                    [](const AtlasSpec& s) { return toml_string(parameter_name(s.vary)); }});
+  f.push_back(Field{"region",
+                    [](AtlasSpec& s, const toml::node& n, const std::string& w) {
+                      const toml::array* a = n.as_array();
+                      if (a == nullptr || a->size() != 2)
+                        throw Error(w + "region must be an array of two parameter names");
+                      for (std::size_t i = 0; i < 2; ++i) {
+                        try {
+                          s.region[i] = parse_parameter_name(text(*a->get(i), w, "region"));
+                        } catch (const Error& e) {
+                          throw Error(w + e.what());
+                        }
+                      }
+                    },
+                    [](const AtlasSpec& s) {
+                      std::string list = "[";
+                      list += toml_string(parameter_name(s.region[0]));
+                      list += ", ";
+                      list += toml_string(parameter_name(s.region[1]));
+                      return list + "]";
+                    }});
+  f.push_back(
+      Field{"lines",
+            [](AtlasSpec& s, const toml::node& n, const std::string& w) { s.lines = count(n, w, "lines"); },
+            [](const AtlasSpec& s) { return std::to_string(s.lines); }});
+  f.push_back(Field{"seed_points",
+                    [](AtlasSpec& s, const toml::node& n, const std::string& w) {
+                      s.seed_points = count(n, w, "seed_points");
+                    },
+                    [](const AtlasSpec& s) { return std::to_string(s.seed_points); }});
+  f.push_back(number_field(
+      "model.mass", [](auto& s) -> auto& { return s.settings.model.mass; }));
+  f.push_back(number_field(
+      "model.leg_length", [](auto& s) -> auto& { return s.settings.model.leg_length; }));
+  f.push_back(number_field(
+      "model.stiffness", [](auto& s) -> auto& { return s.settings.model.stiffness; }));
+  f.push_back(number_field(
+      "model.gravity", [](auto& s) -> auto& { return s.settings.model.gravity; }));
+  for (Parameter p : kParameters) {
+    const std::string name(parameter_name(p));
+    const int i = index_of(p);
+    for (const bool low : {true, false}) {
+      std::string key = "range.";
+      key += name;
+      key += low ? ".min" : ".max";
+      f.push_back(
+          {key,
+           [key, i, low](AtlasSpec& s, const toml::node& n, const std::string& w) {
+             (low ? s.ranges[i].min : s.ranges[i].max) = number(n, w, key);
+           },
+           [i, low](const AtlasSpec& s) { return number_text(low ? s.ranges[i].min : s.ranges[i].max); }});
+    }
+  }
+  return f;
+}
+
+// Reads every leaf of `table` (keys joined by dots) with its field; an unknown key is an error.
+void read_table(const toml::table& table, const std::string& prefix, const std::vector<Field>& f,
+                AtlasSpec& spec, const std::string& source) {
+  for (auto&& [key, node] : table) {
+    const std::string name = prefix + std::string(key.str());
+    if (const toml::table* t = node.as_table()) {
+      read_table(*t, name + ".", f, spec, source);
+      continue;
+    }
+    const auto it = std::find_if(f.begin(), f.end(), [&](const Field& field) { return field.key == name; });
+    if (it == f.end())
+      throw Error(source + ":" + std::to_string(key.source().begin.line) + ": unknown key " + name);
+    it->read(spec, node, at_line(source, node));
+  }
+}
+
+} // namespace
+
+std::array<ParameterRange, kParameterCount> default_ranges() {
+  std::array<ParameterRange, kParameterCount> r{};
+  const WalkSettings defaults;
+  for (Parameter p : kParameters) {
+    const double v = parameter_value(defaults, 0.0, p);
+    r[index_of(p)] = {0.5 * v, 2.0 * v};
+  }
+  r[index_of(Parameter::alpha)] = {std::numbers::pi / 2 - std::numbers::pi / 5, std::numbers::pi / 2};
+  r[index_of(Parameter::energy)] = {800.0, 840.0};
+  r[index_of(Parameter::stiffness)] = {5000.0, 30000.0};
+  return r;
+}
+
+AtlasSpec default_atlas_spec() {
+  AtlasSpec s;
+  s.settings.dt = 1e-4;
+  s.settings.touchdown_angle = 1.15;
+  return s;
+}
+
+Parameter parse_parameter_name(const std::string& name) {
+  if (const std::optional<Parameter> p = parse_parameter(name)) return *p;
+  std::string choices;
+  for (Parameter p : kParameters) choices += (choices.empty() ? "" : ", ") + std::string(parameter_name(p));
+  throw Error("unknown parameter '" + name + "' (choose " + choices + ")");
+}
+
+std::string_view jacobian_method_name(JacobianMethod m) {
+  switch (m) {
+  case JacobianMethod::differences: return "differences";
+  }
+  return "unknown";
+}
+
+JacobianMethod parse_jacobian_method(const std::string& name) {
+  if (name == "differences") return JacobianMethod::differences;
+  if (name == "variational") {
+    throw Error("the variational Jacobian is not in this build of stride_map.hpp yet (use differences)");
+  }
+  throw Error("unknown Jacobian method '" + name + "' (choose variational or differences)");
+}
+
+std::string validate(const AtlasSpec& s) {
+  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (s.mode != "families" && s.mode != "region")
+    return "mode must be families or region, got '" + s.mode + "'";
+  if (std::string problem = validate(s.settings.model); !problem.empty()) return problem;
+  if (!positive(s.settings.dt)) return "map dt must be positive and finite";
+  if (!positive(s.derivatives.difference_step)) return "difference step must be positive and finite";
+  if (!std::isfinite(s.energy)) return "energy must be finite";
+  const double alpha = s.settings.touchdown_angle;
+  if (!(alpha > 0.0 && alpha <= std::numbers::pi / 2)) return "alpha must lie in (0, pi/2] rad";
+  for (Parameter p : kParameters) {
+    const ParameterRange& r = s.ranges[index_of(p)];
+    const std::string name(parameter_name(p));
+    if (!std::isfinite(r.min) || !std::isfinite(r.max)) return "the range of " + name + " must be finite";
+    if (!(r.min < r.max)) {
+      return "the range of " + name + " is empty or inverted (min " + number_text(r.min) + ", max " +
+             number_text(r.max) + ")";
+    }
+    if (p != Parameter::gravity && p != Parameter::energy && r.min <= 0.0) {
+      return "the range of " + name + " must be positive";
+    }
+  }
+  const ParameterRange& a = s.ranges[index_of(Parameter::alpha)];
+  if (a.max > std::numbers::pi / 2 + 1e-15) return "the range of alpha must lie in (0, pi/2] rad";
+  if (s.mode == "region") {
+    if (s.region[0] == s.region[1]) return "the region needs two different parameters";
+    if (s.lines < 1 || s.seed_points < 1) return "lines and seed_points must be at least 1";
+  }
+  return {};
+}
+
+AtlasSpec parse_atlas_config(std::string_view text, const std::string& source, AtlasSpec spec) {
+  toml::table document;
+  try {
+    document = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw Error(source + ":" + std::to_string(e.source().begin.line) +
+                ": malformed TOML: " + std::string(e.description()));
+  }
+  read_table(document, "", fields(), spec, source);
+  return spec;
+}
+
+AtlasSpec read_atlas_config(const std::string& path, AtlasSpec spec) {
+  std::ifstream in(path);
+  if (!in) throw Error("config file " + path + " cannot be read (missing?)");
+  std::stringstream content;
+  content << in.rdbuf();
+  return parse_atlas_config(content.str(), path, spec);
+}
+
+std::string to_toml(const AtlasSpec& spec) {
+  // Top-level keys first, then each table under its header, in the fields' order.
+  std::string top = "# slipwalk gait atlas\n";
+  std::string tables;
+  std::string table;
+  for (const Field& f : fields()) {
+    const std::size_t dot = f.key.rfind('.');
+    if (dot == std::string::npos) {
+      top += f.key + " = " + f.write(spec) + "\n";
+      continue;
+    }
+    const std::string header = f.key.substr(0, dot);
+    if (header != table) {
+      tables += "\n[" + header + "]\n";
+      table = header;
+    }
+    tables += f.key.substr(dot + 1) + " = " + f.write(spec) + "\n";
+  }
+  return top + tables;
+}
+
+AtlasOptions atlas_options(const AtlasSpec& spec) {
+  AtlasOptions o;
+  const ParameterRange& r = spec.ranges[index_of(spec.mode == "region" ? spec.region[0] : spec.vary)];
+  o.family.parameter = spec.mode == "region" ? spec.region[0] : spec.vary;
+  o.family.min = r.min;
+  o.family.max = r.max;
+  o.family.derivatives = spec.derivatives;
+  o.family.switch_only_at_stability_boundaries = spec.mode == "region";
+  o.curve.derivatives = spec.derivatives;
+  // A differences Jacobian is smooth only to about 1e-8 (its step divides the map's rounding):
+  // the test functions, determinants of it, are known no better than 1e-7.
+  o.curve.continuation.tolerance = spec.derivatives.method == JacobianMethod::differences ? 1e-7 : 1e-9;
+  o.lines = spec.lines;
+  o.seed_points = spec.seed_points;
+  return o;
+}
+
+ParameterBox region_box(const AtlasSpec& spec) {
+  ParameterBox box;
+  box.parameters = spec.region;
+  for (int k = 0; k < 2; ++k) {
+    box.min[k] = spec.ranges[index_of(spec.region[k])].min;
+    box.max[k] = spec.ranges[index_of(spec.region[k])].max;
+  }
+  return box;
+}
+
+} // namespace slipwalk

@@ -1,0 +1,98 @@
+// gait_atlas as a user runs it: issue 9's families example as JSON, a small region to a file
+// with the groups xarray opens, and bad input refused in one line with a non-zero exit and no
+// file touched.
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "h5.hpp"
+#include "process.hpp"
+
+using namespace slipwalk;
+using namespace slipwalk::testing;
+
+namespace {
+
+const std::string kGaitAtlas = SLIPWALK_GAIT_ATLAS;
+
+int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+} // namespace
+
+TEST_CASE("gait_atlas families as JSON: issue 9's example at 839 J, alpha 1.15", "[app][gait_atlas]") {
+  const Run r = run(kGaitAtlas + " --energy 839 --alpha 1.15 --vary alpha --json -q");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.err.empty());
+  CHECK(r.out.rfind("{\"branches\": [", 0) == 0);
+  CHECK(r.out.find("\"bifurcations\": [") != std::string::npos);
+  // The symmetric family through the gait, its flip with the period-two family born there, and
+  // its Neimark-Sacker point (tests/numeric/continuation.cpp checks where they lie).
+  CHECK(count(r.out, "\"kind\": \"symmetric\"") == 1);
+  CHECK(count(r.out, "\"kind\": \"period_two\"") == 1);
+  CHECK(count(r.out, "\"kind\": \"flip\"") >= 1);
+  CHECK(count(r.out, "\"kind\": \"neimark_sacker\"") >= 1);
+  CHECK(r.out.find("\"reason\"") != std::string::npos);
+}
+
+TEST_CASE("gait_atlas --region writes a file with branches, bifurcations and curves", "[app][gait_atlas]") {
+  const ScratchDir dir;
+  const std::string out = (dir / "atlas.h5").string();
+  const Run r = run(kGaitAtlas +
+                    " --region alpha,energy --range alpha=1.10,1.125 --range energy=836,840 --lines 2"
+                    " --seed-points 1 -q -o " +
+                    out);
+  INFO(r.out << r.err);
+  REQUIRE(r.exit_code == 0);
+  const h5::Reader file(out);
+  CHECK(file.string_attribute("program") == "gait_atlas");
+  CHECK(file.string_attribute("mode") == "region");
+  CHECK(file.string_attribute("command_line").find("--region alpha,energy") != std::string::npos);
+  for (const char* group : {"branches", "bifurcations", "curves"}) CHECK(file.has(group));
+  CHECK(file.shape("branches/y")[0] > 0);
+  CHECK(r.out.find("wrote " + out) != std::string::npos);
+}
+
+TEST_CASE("gait_atlas refuses bad input in one line and touches no file", "[app][gait_atlas][bad-input]") {
+  const ScratchDir dir;
+  const std::string sentinel = (dir / "existing.h5").string();
+  write_text(sentinel, "precious");
+  const struct {
+    std::string args;
+    std::string says;
+  } cases[] = {
+      {" --energy 839 --alpha 1.15 --vary speed", "unknown parameter 'speed'"},
+      {" --region alpha,speed", "unknown parameter 'speed'"},
+      {" --region alpha", "--region takes two parameter names"},
+      {" --region alpha,alpha", "the region needs two different parameters"},
+      {" --energy 839 --alpha 1.15 --range alpha=1.3,1.1", "the range of alpha is empty or inverted"},
+      {" --region alpha,energy --range energy=840,800", "the range of energy is empty or inverted"},
+      {" --energy 839 --alpha 1.15 --range alpha=1.1", "--range takes NAME=MIN,MAX"},
+      {" --energy 839 --alpha 1.15 --start 0.80,0.4", "is not near a fixed point"},
+      {" --energy 839 --alpha 1.15 --start 0.9", "--start takes Y,VY"},
+      {" --energy 700 --alpha 1.15", "below the potential energy"},
+      {" --energy 839 --alpha 1.15 --rules fancy", "unknown rule set 'fancy'"},
+      {" --energy 839 --alpha 1.15 --bogus 3", "--bogus"},
+  };
+  for (const auto& c : cases) {
+    const Run r = run(kGaitAtlas + c.args + " --overwrite -o " + sentinel);
+    INFO("gait_atlas" << c.args << " -> exit " << r.exit_code << ", stderr: " << r.err);
+    CHECK(r.exit_code != 0);
+    CHECK(lines(r.err) == 1);
+    CHECK(r.err.rfind("gait_atlas: error: ", 0) == 0);
+    CHECK(r.err.find(c.says) != std::string::npos);
+    CHECK(r.out.empty());
+    CHECK(read_text(sentinel) == "precious");
+  }
+  SECTION("an existing output without --overwrite") {
+    const Run r = run(kGaitAtlas + " --energy 839 --alpha 1.15 -o " + sentinel);
+    CHECK(r.exit_code != 0);
+    CHECK(lines(r.err) == 1);
+    CHECK(r.err.find("exists; pass --overwrite") != std::string::npos);
+    CHECK(read_text(sentinel) == "precious");
+  }
+}

@@ -1,0 +1,372 @@
+// Continuation of gait families: the defining identities at the bifurcations it locates
+// (det(J - I) = 0 at folds and branch points, det(J + I) = 0 at flips, P(P(z)) = z off
+// P(z) = z on period-two families), their independence of the continuation's step, and the
+// asymmetric family born at the symmetric family's branch point (issue 15's example).
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <vector>
+
+#include <slipwalk/families.hpp>
+#include <slipwalk/fixed_points.hpp>
+
+using namespace slipwalk;
+
+namespace {
+
+WalkSettings map_at(double alpha, double stiffness = 14000.0) {
+  WalkSettings s;
+  s.touchdown_angle = alpha;
+  s.model.stiffness = stiffness;
+  s.dt = 1e-4;
+  return s;
+}
+
+/// The families in alpha over [lo, hi] through the gaits at (energy, alpha) (those the point
+/// search finds, or Newton's from `start` alone where given), and those born on them; the
+/// continuation's steps scaled by `step_scale`.
+Families trace(double energy, double alpha, double stiffness, double lo, double hi, double step_scale,
+               std::optional<VloState> start = std::nullopt, double difference_step = 1e-6) {
+  const WalkSettings s = map_at(alpha, stiffness);
+  FamilyOptions o;
+  o.parameter = Parameter::alpha;
+  o.min = lo;
+  o.max = hi;
+  o.continuation.initial_step *= step_scale;
+  o.continuation.max_step *= step_scale;
+  o.max_points = static_cast<int>(400 / step_scale);
+  o.derivatives.difference_step = difference_step;
+  FamilyTracer tracer(s, energy, o);
+  if (start) {
+    const FixedPoint g = refine_fixed_point(s, energy, *start);
+    REQUIRE(g.converged);
+    tracer.follow(g.z);
+  } else {
+    for (const FixedPoint& g : fixed_points_at(s, energy)) tracer.follow(g.z);
+  }
+  tracer.switch_branches();
+  return tracer.families();
+}
+
+std::vector<Bifurcation> of_kind(const Families& f, BifurcationKind k) {
+  std::vector<Bifurcation> out;
+  for (const Bifurcation& b : f.bifurcations) {
+    if (b.kind == k) out.push_back(b);
+  }
+  return out;
+}
+
+std::pair<WalkSettings, double> map_point(const GaitSample& g) {
+  WalkSettings s = map_at(g.parameter(Parameter::alpha), g.parameter(Parameter::stiffness));
+  return {s, g.parameter(Parameter::energy)};
+}
+
+/// J = dP/dz at the gait, recomputed from the stride map (not the continuation's copy).
+Eigen::Matrix2d jacobian_at(const GaitSample& g, double difference_step = 1e-6) {
+  const auto [s, e] = map_point(g);
+  const StrideDerivatives d =
+      stride_derivatives(s, e, g.z, {}, {JacobianMethod::differences, difference_step});
+  REQUIRE(d.ok);
+  return d.dz;
+}
+
+double fixed_point_residual(const GaitSample& g) {
+  const auto [s, e] = map_point(g);
+  const Stride p = stride(s, e, g.z);
+  REQUIRE(p.status == Status::ok);
+  return std::max(std::fabs(p.next.y - g.z.y), std::fabs(p.next.vy - g.z.vy));
+}
+
+/// Whether the family's parameter turns back at the bifurcation: its points next to it on both
+/// sides lie on the same side of it in alpha.
+bool turns_back_at(const Families& f, const Bifurcation& b) {
+  const Branch& branch = f.branches[b.branch];
+  const double a = b.at.parameter(Parameter::alpha);
+  double before = std::numeric_limits<double>::quiet_NaN();
+  double after = std::numeric_limits<double>::quiet_NaN();
+  for (const GaitSample& p : branch.points) {
+    if (p.arclength < b.at.arclength - 1e-9) before = p.parameter(Parameter::alpha) - a;
+    if (p.arclength > b.at.arclength + 1e-9 && std::isnan(after)) after = p.parameter(Parameter::alpha) - a;
+  }
+  REQUIRE(!std::isnan(before));
+  REQUIRE(!std::isnan(after));
+  return (before > 0.0) == (after > 0.0);
+}
+
+// Issue 15's example: E = 816 J, k = 12 kN/m, a branch point near alpha = 1.2052.
+constexpr double kEnergy = 816.0;
+constexpr double kStiffness = 12000.0;
+
+const Families& issue_15(double step_scale) {
+  // From the stable symmetric gait alone: the asymmetric family must come from the switch.
+  static const Families full = trace(kEnergy, 1.2050, kStiffness, 1.19, 1.22, 1.0, VloState{0.97725, 0.0});
+  static const Families half = trace(kEnergy, 1.2050, kStiffness, 1.19, 1.22, 0.5, VloState{0.97725, 0.0});
+  return step_scale == 1.0 ? full : half;
+}
+
+const Bifurcation& symmetric_branch_point(const Families& f) {
+  const auto it = std::find_if(f.bifurcations.begin(), f.bifurcations.end(), [](const Bifurcation& b) {
+    return b.kind == BifurcationKind::branch_point && b.family == FamilyKind::symmetric;
+  });
+  REQUIRE(it != f.bifurcations.end());
+  return *it;
+}
+
+} // namespace
+
+TEST_CASE("A branch point is located on the symmetric family near alpha = 1.2052 at 816 J, 12 kN/m",
+          "[numeric][continuation][branch_point]") {
+  const Families& f = issue_15(1.0);
+  const Bifurcation& b = symmetric_branch_point(f);
+  const double alpha = b.at.parameter(Parameter::alpha);
+  INFO("branch point at alpha = " << alpha << ", y* = " << b.at.z.y);
+  // Issue 15: stable symmetric gait at 1.2050, unstable at 1.2054.
+  CHECK(alpha > 1.2050);
+  CHECK(alpha < 1.2054);
+  CHECK(b.at.z.vy == 0.0);
+  CHECK(fixed_point_residual(b.at) < 1e-9);
+  CHECK(std::fabs((jacobian_at(b.at) - Eigen::Matrix2d::Identity()).determinant()) < 1e-8);
+  // No turn: the symmetric family goes on through it, so it is not a fold.
+  CHECK_FALSE(turns_back_at(f, b));
+  for (const Bifurcation& fold : of_kind(f, BifurcationKind::fold)) {
+    CHECK(std::fabs(fold.at.parameter(Parameter::alpha) - alpha) > 1e-6);
+  }
+}
+
+TEST_CASE("The branch point moves by less than 1e-8 in alpha when the continuation step is halved",
+          "[numeric][continuation][branch_point]") {
+  const double full = symmetric_branch_point(issue_15(1.0)).at.parameter(Parameter::alpha);
+  const double half = symmetric_branch_point(issue_15(0.5)).at.parameter(Parameter::alpha);
+  INFO("alpha = " << full << " (step), " << half << " (half the step)");
+  CHECK(std::fabs(full - half) < 1e-8);
+}
+
+TEST_CASE("The asymmetric family born at the branch point satisfies P(z) = z with vy* != 0 and meets it",
+          "[numeric][continuation][branch_point]") {
+  const Families& f = issue_15(1.0);
+  const Bifurcation& bp = symmetric_branch_point(f);
+  const auto child = std::find_if(f.branches.begin(), f.branches.end(), [&](const Branch& b) {
+    return b.kind == FamilyKind::asymmetric && b.parent == bp.branch;
+  });
+  REQUIRE(child != f.branches.end());
+  REQUIRE(child->points.size() > 4);
+  int off_symmetric = 0;
+  double closest = std::numeric_limits<double>::infinity();
+  for (const GaitSample& p : child->points) {
+    CHECK(fixed_point_residual(p) < 1e-9);
+    if (std::fabs(p.z.vy) > 1e-6) ++off_symmetric;
+    const double d = std::max({std::fabs(p.z.y - bp.at.z.y), std::fabs(p.z.vy),
+                               std::fabs(p.parameter(Parameter::alpha) - bp.at.parameter(Parameter::alpha))});
+    closest = std::min(closest, d);
+  }
+  INFO(off_symmetric << " of " << child->points.size()
+                     << " points with |vy*| > 1e-6; closest to the branch point " << closest);
+  CHECK(off_symmetric >= static_cast<int>(child->points.size()) - 1);
+  // It meets the symmetric family at the branch point.
+  CHECK(closest < 1e-6);
+  // Both signs of vy* are on it: the gait and its mirror image.
+  const auto [lo, hi] =
+      std::minmax_element(child->points.begin(), child->points.end(),
+                          [](const GaitSample& a, const GaitSample& b) { return a.z.vy < b.z.vy; });
+  CHECK(lo->z.vy < -1e-5);
+  CHECK(hi->z.vy > 1e-5);
+}
+
+namespace {
+
+// Issue 9's example: the families through the gaits at E = 839 J, alpha = 1.15 over the seed's
+// range of alpha (a flip near 1.028 and a Neimark-Sacker point near 1.112 on the symmetric
+// family); and at E = 810 J through alpha = 1.29 (two folds bounding the stable gaits).
+constexpr double kAlphaMin = std::numbers::pi / 2 - std::numbers::pi / 5;
+constexpr double kAlphaMax = std::numbers::pi / 2;
+
+const Families& at_839(double step_scale) {
+  static const Families full = trace(839.0, 1.15, 14000.0, kAlphaMin, kAlphaMax, 1.0);
+  static const Families half = trace(839.0, 1.15, 14000.0, kAlphaMin, kAlphaMax, 0.5);
+  return step_scale == 1.0 ? full : half;
+}
+
+// The Neimark-Sacker test function det(J) - 1 is a determinant of the differences Jacobian, whose
+// rounding noise is about (the map's rounding) / h: h = 1e-6 leaves it near 1e-7, which blurs
+// the point's location to 2e-8 in alpha; h = 2e-5 (Richardson's h^4 error still far below)
+// brings the noise under 1e-8.
+constexpr double kNeimarkSackerStep = 2e-5;
+
+const Families& at_839_coarse_differences(double step_scale) {
+  static const Families full =
+      trace(839.0, 1.15, 14000.0, kAlphaMin, kAlphaMax, 1.0, std::nullopt, kNeimarkSackerStep);
+  static const Families half =
+      trace(839.0, 1.15, 14000.0, kAlphaMin, kAlphaMax, 0.5, std::nullopt, kNeimarkSackerStep);
+  return step_scale == 1.0 ? full : half;
+}
+
+const Families& at_810(double step_scale) {
+  static const Families full = trace(810.0, 1.29, 14000.0, kAlphaMin, kAlphaMax, 1.0);
+  static const Families half = trace(810.0, 1.29, 14000.0, kAlphaMin, kAlphaMax, 0.5);
+  return step_scale == 1.0 ? full : half;
+}
+
+/// The located alphas of `kind` on families of period one, in order.
+std::vector<double> alphas_of(const Families& f, BifurcationKind kind) {
+  std::vector<double> out;
+  for (const Bifurcation& b : of_kind(f, kind)) {
+    if (b.family != FamilyKind::period_two) out.push_back(b.at.parameter(Parameter::alpha));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void check_step_independence(const Families& full, const Families& half, BifurcationKind kind) {
+  const std::vector<double> a = alphas_of(full, kind);
+  const std::vector<double> b = alphas_of(half, kind);
+  REQUIRE(!a.empty());
+  for (double x : a) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (double y : b) nearest = std::min(nearest, std::fabs(x - y));
+    INFO(bifurcation_kind_name(kind) << " at alpha = " << x << ": nearest with half the step " << nearest);
+    CHECK(nearest < 1e-8);
+  }
+}
+
+} // namespace
+
+TEST_CASE("At a located fold det(J - I) = 0 to 1e-8, the family turns back, and it is no branch point",
+          "[numeric][continuation][fold]") {
+  const Families& f = at_810(1.0);
+  const std::vector<Bifurcation> folds = of_kind(f, BifurcationKind::fold);
+  REQUIRE(!folds.empty());
+  for (const Bifurcation& b : folds) {
+    INFO("fold at alpha = " << b.at.parameter(Parameter::alpha) << ", y* = " << b.at.z.y);
+    CHECK(fixed_point_residual(b.at) < 1e-9);
+    CHECK(std::fabs((jacobian_at(b.at) - Eigen::Matrix2d::Identity()).determinant()) < 1e-8);
+    CHECK(turns_back_at(f, b));
+    for (const Bifurcation& bp : of_kind(f, BifurcationKind::branch_point)) {
+      if (bp.branch == b.branch)
+        CHECK(std::fabs(bp.at.parameter(Parameter::alpha) - b.at.parameter(Parameter::alpha)) > 1e-6);
+    }
+  }
+}
+
+TEST_CASE("A fold moves by less than 1e-8 in alpha when the continuation step is halved",
+          "[numeric][continuation][fold]") {
+  check_step_independence(at_810(1.0), at_810(0.5), BifurcationKind::fold);
+}
+
+TEST_CASE("At a located flip det(J + I) = 0 to 1e-8", "[numeric][continuation][flip]") {
+  const std::vector<Bifurcation> flips = of_kind(at_839(1.0), BifurcationKind::flip);
+  REQUIRE(!flips.empty());
+  for (const Bifurcation& b : flips) {
+    if (b.family == FamilyKind::period_two) continue; // its J is that of P o P
+    INFO("flip at alpha = " << b.at.parameter(Parameter::alpha));
+    CHECK(fixed_point_residual(b.at) < 1e-9);
+    CHECK(std::fabs((jacobian_at(b.at) + Eigen::Matrix2d::Identity()).determinant()) < 1e-8);
+  }
+  check_step_independence(at_839(1.0), at_839(0.5), BifurcationKind::flip);
+}
+
+TEST_CASE("A Neimark-Sacker point: a complex pair on the unit circle, step-independent to 1e-8",
+          "[numeric][continuation][neimark_sacker]") {
+  const std::vector<Bifurcation> ns =
+      of_kind(at_839_coarse_differences(1.0), BifurcationKind::neimark_sacker);
+  REQUIRE(!ns.empty());
+  for (const Bifurcation& b : ns) {
+    const Eigen::Matrix2d j = jacobian_at(b.at, kNeimarkSackerStep);
+    INFO("Neimark-Sacker point at alpha = " << b.at.parameter(Parameter::alpha));
+    CHECK(fixed_point_residual(b.at) < 1e-9);
+    CHECK(std::fabs(j.determinant() - 1.0) < 1e-8);
+    CHECK(j.trace() * j.trace() < 4.0 * j.determinant());
+  }
+  check_step_independence(at_839_coarse_differences(1.0), at_839_coarse_differences(0.5),
+                          BifurcationKind::neimark_sacker);
+}
+
+TEST_CASE("Points of a period-two family satisfy P(P(z)) = z and not P(z) = z",
+          "[numeric][continuation][flip]") {
+  const Families& f = at_839(1.0);
+  int families = 0;
+  for (const Branch& b : f.branches) {
+    if (b.kind != FamilyKind::period_two) continue;
+    ++families;
+    REQUIRE(b.points.size() > 2);
+    for (const GaitSample& p : b.points) {
+      const auto [s, e] = map_point(p);
+      const Stride once = stride(s, e, p.z);
+      REQUIRE(once.status == Status::ok);
+      const Stride twice = stride(s, e, once.next);
+      REQUIRE(twice.status == Status::ok);
+      INFO("alpha = " << p.parameter(Parameter::alpha) << ", z = (" << p.z.y << ", " << p.z.vy << ")");
+      CHECK(std::max(std::fabs(twice.next.y - p.z.y), std::fabs(twice.next.vy - p.z.vy)) < 1e-9);
+      CHECK(std::max(std::fabs(once.next.y - p.z.y), std::fabs(once.next.vy - p.z.vy)) > 1e-5);
+    }
+  }
+  CHECK(families > 0);
+}
+
+namespace {
+
+/// The gaits point mode finds at (energy, alpha, stiffness) within `radius` of y [m].
+std::vector<FixedPoint> gaits_near(double energy, double alpha, double stiffness, double y, double radius) {
+  std::vector<FixedPoint> near;
+  const std::vector<FixedPoint> all = fixed_points_at(map_at(alpha, stiffness), energy);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    INFO("gait " << i << ": y* = " << all[i].z.y << ", vy* = " << all[i].z.vy);
+    CHECK(all[i].converged);
+    CHECK(all[i].residual < 1e-9);
+    for (std::size_t j = 0; j < i; ++j) {
+      // One answer per gait: no two within the merge distance, nor within 1e-6 at all (the
+      // cloud of issue 15 lay within 2e-7).
+      CHECK_FALSE(same_gait(all[i], all[j]));
+      CHECK(std::max(std::fabs(all[i].z.y - all[j].z.y), std::fabs(all[i].z.vy - all[j].z.vy)) > 1e-6);
+    }
+    if (std::fabs(all[i].z.y - y) < radius) near.push_back(all[i]);
+  }
+  return near;
+}
+
+} // namespace
+
+TEST_CASE("Point mode 1e-6 from a branch point reports the symmetric and the asymmetric gait once each",
+          "[numeric][fixed_points][branch_point]") {
+  const Bifurcation& bp = symmetric_branch_point(issue_15(1.0));
+  const double alpha = bp.at.parameter(Parameter::alpha);
+  for (const double offset : {-1e-6, 1e-6}) {
+    INFO("alpha = branch point " << (offset > 0 ? "+" : "") << offset);
+    const std::vector<FixedPoint> near = gaits_near(kEnergy, alpha + offset, kStiffness, bp.at.z.y, 1e-3);
+    REQUIRE(near.size() == 2);
+    // The asymmetric family crosses with d vy*/d alpha near 10 m/s per rad: |vy*| near 1e-5.
+    const auto symmetric =
+        std::count_if(near.begin(), near.end(), [](const FixedPoint& g) { return std::fabs(g.z.vy) < 1e-7; });
+    const auto asymmetric = std::count_if(near.begin(), near.end(), [](const FixedPoint& g) {
+      return std::fabs(g.z.vy) > 2e-6 && std::fabs(g.z.vy) < 5e-5;
+    });
+    CHECK(symmetric == 1);
+    CHECK(asymmetric == 1);
+    // The two exchange stability at the branch point: one of them is stable.
+    CHECK(std::count_if(near.begin(), near.end(), [](const FixedPoint& g) { return g.stable; }) == 1);
+  }
+}
+
+TEST_CASE("Point mode 1e-6 from a fold reports the two gaits on one side once each and none on the other",
+          "[numeric][fixed_points][fold]") {
+  const Families& f = at_810(1.0);
+  const std::vector<Bifurcation> folds = of_kind(f, BifurcationKind::fold);
+  REQUIRE(!folds.empty());
+  // The fold at the low-alpha end of the stable gaits near alpha = 1.2777.
+  const Bifurcation& fold =
+      *std::min_element(folds.begin(), folds.end(), [](const Bifurcation& a, const Bifurcation& b) {
+        return std::fabs(a.at.parameter(Parameter::alpha) - 1.2777) <
+               std::fabs(b.at.parameter(Parameter::alpha) - 1.2777);
+      });
+  REQUIRE(std::fabs(fold.at.parameter(Parameter::alpha) - 1.2777) < 1e-3);
+  const double alpha = fold.at.parameter(Parameter::alpha);
+  INFO("fold at alpha = " << alpha << ", y* = " << fold.at.z.y);
+  const std::size_t below = gaits_near(810.0, alpha - 1e-6, 14000.0, fold.at.z.y, 1e-2).size();
+  const std::size_t above = gaits_near(810.0, alpha + 1e-6, 14000.0, fold.at.z.y, 1e-2).size();
+  INFO(below << " gaits below, " << above << " above");
+  CHECK(below + above == 2);
+  CHECK(below * above == 0);
+}
