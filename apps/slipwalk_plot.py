@@ -12,6 +12,13 @@
   slipwalk_plot.py fixed-points FIXED_POINTS.h5 [-o fixed_points.png]
       the fixed points over (E, alpha) coloured by their largest eigenvalue modulus, and their
       eigenvalues in the complex plane with the unit circle
+  slipwalk_plot.py atlas-region ATLAS.h5 [--fixed-points FIXED_POINTS.h5] [-o atlas_region.png]
+      gait_atlas --region: the boundary curves of stable walking in its parameter plane, by
+      kind, over the stable and unstable gaits of the families followed on its lines (and the
+      grid's fixed points where the plane is (alpha, energy))
+  slipwalk_plot.py atlas-families ATLAS.h5 [-o atlas_families.png]
+      gait_atlas families (-o): y* and vy* of each family against its parameter, stable gaits
+      and unstable ones apart, bifurcation points marked by kind
 
 Every subcommand takes --dpi (default 100) and --pdf (a PDF beside the PNG). Each figure has a
 fixed size in inches (FIGURE_SIZES), so its PNG is exactly width * dpi by height * dpi pixels.
@@ -40,10 +47,12 @@ FIGURE_SIZES = {
     "status": (8.0, 6.0),
     "walk": (12.0, 11.0),
     "fixed-points": (12.0, 5.5),
+    "atlas-region": (9.0, 6.5),
+    "atlas-families": (12.0, 5.5),
 }
 
 #: The schema version of each file kind this script reads.
-SCHEMAS = {"scan": 1, "walk": 1, "fixed_points": 1}
+SCHEMAS = {"scan": 1, "walk": 1, "fixed_points": 1, "atlas": 1}
 
 LEG_COLOURS = ("tab:blue", "tab:orange")
 STABLE_STYLE = dict(marker="o", color="tab:green", edgecolor="black", linewidth=0.5, s=32, zorder=5)
@@ -432,6 +441,92 @@ class Parser(argparse.ArgumentParser):
         self.exit(2, f"{PROGRAM}: error: {message}\n")
 
 
+# --- atlas ---------------------------------------------------------------------------------
+
+#: Colour and marker of each bifurcation kind.
+KIND_STYLE = {
+    "fold": ("tab:blue", "s"),
+    "flip": ("tab:purple", "D"),
+    "neimark_sacker": ("tab:orange", "o"),
+    "branch_point": ("tab:red", "^"),
+    "end": ("grey", "x"),
+}
+UNITS = {"energy": "J", "alpha": "rad", "stiffness": "N/m", "mass": "kg", "leg_length": "m", "gravity": "m/s^2"}
+
+
+def atlas_group(f, group):
+    """{variable: array} of one group of an atlas file."""
+    if group not in f:
+        raise PlotError(f"{f.filename}: has no group {group}")
+    return {name: f[group][name][()] for name in f[group] if isinstance(f[group][name], h5py.Dataset)}
+
+
+def axis_label(name):
+    return f"{name} [{UNITS.get(name, '')}]"
+
+
+def plot_atlas_region(args):
+    with open_file(args.file, "atlas") as f:
+        if text(f.attrs.get("mode", b"")) != "region":
+            raise PlotError(f"{args.file}: made by gait_atlas in families mode, not --region")
+        p1, p2 = text(f.attrs["region"]).split(",")
+        branches = atlas_group(f, "branches")
+        curves = atlas_group(f, "curves")
+        kind_names = flag_names(f["curves"]["curve_kind"])
+    fig = figure("atlas-region")
+    ax = fig.add_subplot()
+    stable = branches["stable"].astype(bool)
+    ax.scatter(branches[p1][~stable], branches[p2][~stable], s=4, color="lightgrey", label="unstable gaits on the lines")
+    ax.scatter(branches[p1][stable], branches[p2][stable], s=6, color="tab:green", label="stable gaits on the lines")
+    seen = set()
+    for c, kind in enumerate(curves["curve_kind"]):
+        name = kind_names[int(kind)]
+        on = curves["curve_of_point"] == c
+        colour, _ = KIND_STYLE.get(name, ("black", "."))
+        ax.plot(curves[p1][on], curves[p2][on], "-", color=colour, linewidth=1.8,
+                label=None if name in seen else f"{name} curve")
+        seen.add(name)
+    if args.fixed_points and {p1, p2} == {"alpha", "energy"}:
+        fp = FixedPoints(args.fixed_points)
+        values = {"alpha": fp.alpha, "energy": fp.energy}
+        ax.scatter(values[p1][fp.stable], values[p2][fp.stable], **STABLE_STYLE, label="grid fixed points, stable")
+        ax.scatter(values[p1][~fp.stable], values[p2][~fp.stable], **UNSTABLE_STYLE, label="grid fixed points, unstable")
+    ax.set_xlabel(axis_label(p1))
+    ax.set_ylabel(axis_label(p2))
+    ax.set_title(f"{args.file}: boundaries of stable walking in ({p1}, {p2})")
+    ax.legend(fontsize="small", loc="best")
+    return fig
+
+
+def plot_atlas_families(args):
+    with open_file(args.file, "atlas") as f:
+        branches = atlas_group(f, "branches")
+        bifurcations = atlas_group(f, "bifurcations")
+        parameter = text(f.attrs["family_parameter"])
+        kinds = flag_names(f["bifurcations"]["kind"])
+    fig = figure("atlas-families")
+    axes = fig.subplots(1, 2)
+    stable = branches["stable"].astype(bool)
+    for ax, variable, unit in zip(axes, ("y", "vy"), ("m", "m/s")):
+        for b in np.unique(branches["branch_of_point"]):
+            on = branches["branch_of_point"] == b
+            ax.plot(branches[parameter][on], branches[variable][on], "-", color="lightgrey", linewidth=0.8, zorder=1)
+        ax.scatter(branches[parameter][~stable], branches[variable][~stable], s=5, color="tab:red", label="unstable", zorder=2)
+        ax.scatter(branches[parameter][stable], branches[variable][stable], s=5, color="tab:green", label="stable", zorder=2)
+        for value, name in kinds.items():
+            on = bifurcations["kind"] == value
+            if not on.any() or name == "end":
+                continue
+            colour, marker = KIND_STYLE[name]
+            ax.scatter(bifurcations[parameter][on], bifurcations[variable][on], s=50, color=colour, marker=marker,
+                       edgecolor="black", linewidth=0.5, zorder=4, label=name)
+        ax.set_xlabel(axis_label(parameter))
+        ax.set_ylabel(f"{variable}* [{unit}]")
+    axes[0].legend(fontsize="small", loc="best")
+    fig.suptitle(f"{args.file}: families of gaits in {parameter}")
+    return fig
+
+
 def parser():
     p = Parser(prog=PROGRAM, description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="command", required=True, parser_class=Parser)
@@ -459,6 +554,13 @@ def parser():
     s = common("fixed-points", "fixed points and their eigenvalues", "fixed_points.png")
     s.add_argument("file", help="fixed_points.h5 from find_fixed_points")
     s.set_defaults(plot=plot_fixed_points)
+    s = common("atlas-region", "boundaries of stable walking from gait_atlas --region", "atlas_region.png")
+    s.add_argument("file", help="atlas.h5 from gait_atlas --region")
+    s.add_argument("--fixed-points", help="fixed_points.h5 from find_fixed_points (alpha, energy planes)")
+    s.set_defaults(plot=plot_atlas_region)
+    s = common("atlas-families", "families of gaits from gait_atlas -o", "atlas_families.png")
+    s.add_argument("file", help="atlas file from gait_atlas (families mode) -o")
+    s.set_defaults(plot=plot_atlas_families)
     return p
 
 

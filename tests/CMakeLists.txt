@@ -53,8 +53,8 @@ endif()
 # The plotting script, run headless by Python's unittest on files the apps make; a ctest test
 # per test class of tests/plots/test_plots.py.
 set(SLIPWALK_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with matplotlib, h5py, numpy and xarray")
-foreach(group ScanPlots StatusPlots WalkPlots FixedPointPlots BadInput)
+foreach(group ScanPlots StatusPlots WalkPlots FixedPointPlots AtlasPlots BadInput)
   add_test(NAME "plots: ${group}" COMMAND ${SLIPWALK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plots/test_plots.py -v ${group})
   set_tests_properties("plots: ${group}" PROPERTIES ENVIRONMENT
-    "SLIPWALK_SCAN_GRID=$<TARGET_FILE:scan_grid>;SLIPWALK_FIND_FIXED_POINTS=$<TARGET_FILE:find_fixed_points>;SLIPWALK_WALK=$<TARGET_FILE:walk>;SLIPWALK_PLOT=${PROJECT_SOURCE_DIR}/apps/slipwalk_plot.py;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/matplotlib")
+    "SLIPWALK_SCAN_GRID=$<TARGET_FILE:scan_grid>;SLIPWALK_FIND_FIXED_POINTS=$<TARGET_FILE:find_fixed_points>;SLIPWALK_WALK=$<TARGET_FILE:walk>;SLIPWALK_GAIT_ATLAS=$<TARGET_FILE:gait_atlas>;SLIPWALK_PLOT=${PROJECT_SOURCE_DIR}/apps/slipwalk_plot.py;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/matplotlib")
 endforeach()

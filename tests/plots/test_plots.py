@@ -23,6 +23,7 @@ SCAN_GRID = os.environ["SLIPWALK_SCAN_GRID"]
 FIND_FIXED_POINTS = os.environ["SLIPWALK_FIND_FIXED_POINTS"]
 WALK = os.environ["SLIPWALK_WALK"]
 PLOT = os.environ["SLIPWALK_PLOT"]
+GAIT_ATLAS = os.environ.get("SLIPWALK_GAIT_ATLAS", "")
 
 TINY_SCAN = ["--energy-min", "810", "--energy-max", "840", "--energy-count", "6", "--alpha-min", "1.1",
              "--alpha-max", "1.3", "--alpha-count", "5", "--y0-count", "4", "--survival-steps", "4", "-q"]
@@ -214,6 +215,49 @@ class FixedPointPlots(PlotCase):
         self.assertTrue(np.all(fp.stable == (fp.max_modulus < 1.0)))
         self.assert_figure("fixed-points", "found.png", (12, 5.5), path)
         self.assert_figure("scan", "scan_found.png", (12, 9), self.scan, "--fixed-points", path)
+
+
+class AtlasPlots(PlotCase):
+    """The atlas figures of files gait_atlas writes: issue 9's families at 839 J, and a small region."""
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        cls.families = os.path.join(cls.dir, "families.h5")
+        subprocess.run([GAIT_ATLAS, "--energy", "839", "--alpha", "1.15", "--vary", "alpha", "-q", "-o", cls.families],
+                       capture_output=True, check=True)
+        cls.region = os.path.join(cls.dir, "region.h5")
+        subprocess.run([GAIT_ATLAS, "--region", "alpha,energy", "--range", "alpha=1.10,1.125", "--range",
+                        "energy=836,840", "--lines", "2", "--seed-points", "1", "-q", "-o", cls.region],
+                       capture_output=True, check=True)
+
+    def test_families_figure(self):
+        self.assert_figure("atlas-families", "families.png", (12, 5.5), self.families)
+
+    def test_region_figure(self):
+        self.assert_figure("atlas-region", "region.png", (9, 6.5), self.region)
+
+    def test_a_families_file_is_no_region(self):
+        self.assert_refused("families mode, not --region", "atlas-region", self.families)
+        self.assert_refused("not a slipwalk atlas file", "atlas-families", self.walk)
+
+    def test_each_group_reads_in_xarray(self):
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", "numpy.ndarray size changed")
+            import xarray
+        with xarray.open_dataset(self.families, group="branches") as ds:
+            self.assertEqual(ds.y.dims, ("point",))
+            self.assertEqual(ds.eig_re.dims, ("point", "eig"))
+            self.assertEqual(ds.y.attrs["units"], "m")
+            kinds = dict(zip(ds.branch_kind.attrs["flag_values"], ds.branch_kind.attrs["flag_meanings"].split()))
+            self.assertEqual(sorted(kinds[k] for k in ds.branch_kind.values), ["period_two", "symmetric"])
+        with xarray.open_dataset(self.families, group="bifurcations") as ds:
+            kinds = dict(zip(ds.kind.attrs["flag_values"], ds.kind.attrs["flag_meanings"].split()))
+            found = [kinds[k] for k in ds.kind.values]
+            self.assertIn("flip", found)
+            self.assertIn("neimark_sacker", found)
+        with xarray.open_dataset(self.region, group="curves") as ds:
+            self.assertIn("curve_point", ds.dims)
 
 
 class BadInput(PlotCase):
