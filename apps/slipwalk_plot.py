@@ -451,6 +451,8 @@ KIND_STYLE = {
     "branch_point": ("tab:red", "^"),
     "end": ("grey", "x"),
 }
+#: The seed report's two example gaits, (E [J], alpha [rad]), the first called stable, the second unstable.
+SEED_EXAMPLES = ((839.0, 1.068), (812.0, 1.236))
 UNITS = {"energy": "J", "alpha": "rad", "stiffness": "N/m", "mass": "kg", "leg_length": "m", "gravity": "m/s^2"}
 
 
@@ -491,6 +493,12 @@ def plot_atlas_region(args):
         values = {"alpha": fp.alpha, "energy": fp.energy}
         ax.scatter(values[p1][fp.stable], values[p2][fp.stable], **STABLE_STYLE, label="grid fixed points, stable")
         ax.scatter(values[p1][~fp.stable], values[p2][~fp.stable], **UNSTABLE_STYLE, label="grid fixed points, unstable")
+    if {p1, p2} == {"alpha", "energy"}:
+        for (energy, alpha), said in zip(SEED_EXAMPLES, ("stable", "unstable")):
+            at = {"alpha": alpha, "energy": energy}
+            ax.scatter(at[p1], at[p2], marker="*", s=220, color="gold", edgecolor="black", zorder=6)
+            ax.annotate(f"seed's {said} example", (at[p1], at[p2]), xytext=(6, 6), textcoords="offset points",
+                        fontsize="small")
     ax.set_xlabel(axis_label(p1))
     ax.set_ylabel(axis_label(p2))
     ax.set_title(f"{args.file}: boundaries of stable walking in ({p1}, {p2})")
