@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include <slipwalk/boundaries.hpp>
 #include <slipwalk/families.hpp>
 #include <slipwalk/fixed_points.hpp>
 
@@ -369,4 +370,42 @@ TEST_CASE("Point mode 1e-6 from a fold reports the two gaits on one side once ea
   INFO(below << " gaits below, " << above << " above");
   CHECK(below + above == 2);
   CHECK(below * above == 0);
+}
+
+TEST_CASE("Every point of a Neimark-Sacker curve in (alpha, E) satisfies its defining system to 1e-7",
+          "[numeric][continuation][curves]") {
+  // From the Neimark-Sacker point at 839 J, followed in (alpha, E) over 830 to 840 J. The tolerance
+  // is the corrector's with a differences Jacobian (atlas_options): issue 9 asks for 1e-9, which
+  // needs the variational Jacobian (not on this branch).
+  const std::vector<Bifurcation> ns = of_kind(at_839(1.0), BifurcationKind::neimark_sacker);
+  REQUIRE(!ns.empty());
+  const Bifurcation& b = ns.front();
+  const auto [settings, energy] = map_point(b.at);
+  ParameterBox box;
+  box.parameters = {Parameter::alpha, Parameter::energy};
+  box.min = {kAlphaMin, 830.0};
+  box.max = {kAlphaMax, 840.0};
+  CurveOptions o;
+  o.continuation.tolerance = 1e-7;
+  o.max_points = 30;
+  const std::optional<BoundaryCurve> curve = follow_curve(settings, energy, b, box, o);
+  REQUIRE(curve);
+  REQUIRE(curve->points.size() > 5);
+  double lowest = energy;
+  bool through_start = false;
+  for (const CurveSample& p : curve->points) {
+    const GaitSample& g = p.gait;
+    INFO("alpha = " << g.parameter(Parameter::alpha) << ", E = " << g.parameter(Parameter::energy));
+    CHECK(fixed_point_residual(g) < 1e-7);
+    const Eigen::Matrix2d j = jacobian_at(g);
+    CHECK(std::fabs(j.determinant() - 1.0) < 1e-7);
+    CHECK(j.trace() * j.trace() < 4.0 * j.determinant());
+    lowest = std::min(lowest, g.parameter(Parameter::energy));
+    through_start = through_start ||
+                    (std::fabs(g.parameter(Parameter::alpha) - b.at.parameter(Parameter::alpha)) < 1e-7 &&
+                     std::fabs(g.parameter(Parameter::energy) - energy) < 1e-7);
+  }
+  CHECK(through_start);
+  // A curve in two parameters: the energy changes along it.
+  CHECK(lowest < energy - 1.0);
 }
