@@ -68,6 +68,11 @@ void write_fixed_points_file(const std::string& path, const FixedPointsReport& r
   const std::int8_t flags[] = {0, 1};
   h5::write_attribute(stable.get(), "flag_values", std::span<const std::int8_t>(flags));
   h5::write_attribute(stable.get(), "flag_meanings", std::string("unstable stable"));
+  h5::Id near = file.variable<std::int8_t>(
+      "near_bifurcation", fp, each<std::int8_t>(g, [](auto& x) { return near_bifurcation(x); }),
+      "an eigenvalue within 1e-3 of +1 or -1, or of modulus within 1e-3 of 1 (a complex pair)");
+  h5::write_attribute(near.get(), "flag_values", std::span<const std::int8_t>(flags));
+  h5::write_attribute(near.get(), "flag_meanings", std::string("far near"));
   file.variable<double>("max_modulus", fp, each<double>(g, [](auto& x) { return x.eig.max_modulus; }),
                         "largest eigenvalue modulus of the one-stride map", "1");
   file.variable<double>("step_length", fp, each<double>(g, [](auto& x) { return x.step_length; }),
@@ -131,6 +136,16 @@ std::string fixed_points_table(const FixedPointsReport& r) {
         complex_text(g.eig.values[1] * g.eig.values[1]).c_str(), g.step_length, g.step_time, g.speed,
         g.iterations, g.residual, from.c_str());
   }
+  std::string near;
+  for (std::size_t i = 0; i < r.gaits.size(); ++i) {
+    if (near_bifurcation(r.gaits[i])) near += (near.empty() ? "" : ", ") + std::to_string(i);
+  }
+  if (!near.empty()) {
+    out +=
+        "near a bifurcation (an eigenvalue within 1e-3 of +1, -1 or the unit circle; a small change of the "
+        "parameters can change its stability or the number of gaits): " +
+        near + "\n";
+  }
   return out;
 }
 
@@ -146,9 +161,9 @@ std::string fixed_points_json(const FixedPointsReport& r) {
                   g.eig.values[1].imag());
     out += format(
         "\"max_modulus\": %.17g, \"stable\": %s, \"step_length\": %.17g, \"step_time\": %.17g, "
-        "\"speed\": %.17g, \"newton_iterations\": %d, \"residual\": %.3g}",
+        "\"speed\": %.17g, \"newton_iterations\": %d, \"residual\": %.3g, \"near_bifurcation\": %s}",
         g.eig.max_modulus, g.stable ? "true" : "false", g.step_length, g.step_time, g.speed, g.iterations,
-        g.residual);
+        g.residual, near_bifurcation(g) ? "true" : "false");
   }
   out += r.gaits.empty() ? "]}\n" : "\n]}\n";
   return out;

@@ -2,6 +2,8 @@
 // bad input refused in one line with no file written or replaced.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include "h5.hpp"
 #include "process.hpp"
 
@@ -45,6 +47,31 @@ TEST_CASE("find_fixed_points point mode prints JSON with the eigenvalues", "[app
   CHECK(r.out.rfind("{\"fixed_points\": [", 0) == 0);
   CHECK(r.out.find("\"eigenvalues\": [{\"re\": ") != std::string::npos);
   CHECK(r.out.find("\"stable\": true") != std::string::npos);
+}
+
+TEST_CASE("find_fixed_points point mode at issue 15's branch point: each gait once, flagged near it",
+          "[app][fixed_points][branch_point]") {
+  // 3.3e-7 rad past the branch point at 816 J, 12 kN/m (tests/numeric/continuation.cpp): a far
+  // symmetric gait, and the symmetric and asymmetric gaits of the crossing (it reported 27).
+  const ScratchDir dir;
+  const std::string out = (dir / "fp.h5").string();
+  const Run r = run(kFind + " --energy 816 --stiffness 12000 --alpha 1.20530 --json -o " + out);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  int gaits = 0;
+  int near = 0;
+  for (std::size_t at = r.out.find("\"energy\""); at != std::string::npos;
+       at = r.out.find("\"energy\"", at + 1))
+    ++gaits;
+  for (std::size_t at = r.out.find("\"near_bifurcation\": true"); at != std::string::npos;
+       at = r.out.find("\"near_bifurcation\": true", at + 1)) {
+    ++near;
+  }
+  CHECK(gaits == 3);
+  CHECK(near == 2);
+  const h5::Reader f(out);
+  const std::vector<std::int8_t> flags = f.read<std::int8_t>("near_bifurcation", {3});
+  CHECK(std::count(flags.begin(), flags.end(), 1) == 2);
 }
 
 TEST_CASE("find_fixed_points refuses bad input in one line and writes nothing",
