@@ -83,16 +83,7 @@ Axis axis(const std::tuple<double, double, int>& a) {
 
 ParameterSet parameter_set(const std::vector<std::string>& names) {
   ParameterSet set;
-  for (const std::string& name : names) {
-    const std::optional<Parameter> p = parse_parameter(name);
-    if (!p) {
-      std::string choices;
-      for (Parameter q : kParameters)
-        choices += (choices.empty() ? "" : ", ") + std::string(parameter_name(q));
-      throw Error("unknown parameter '" + name + "' (choose " + choices + ")");
-    }
-    set.set(index_of(*p));
-  }
+  for (const std::string& name : names) set.set(index_of(parse_parameter_name(name)));
   return set;
 }
 

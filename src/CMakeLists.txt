@@ -19,6 +19,8 @@ if(SLIPWALK_WITH_CVODE)
 endif()
 
 add_library(slipwalk_io STATIC
+  atlas_config.cpp
+  atlas_file.cpp
   config.cpp
   dataset.cpp
   file_header.cpp

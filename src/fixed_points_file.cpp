@@ -125,6 +125,16 @@ std::string fixed_points_table(const FixedPointsReport& r) {
         complex_text(g.eig.values[1] * g.eig.values[1]).c_str(), g.step_length, g.step_time, g.speed,
         g.iterations, g.residual, from.c_str());
   }
+  std::string near;
+  for (std::size_t i = 0; i < r.gaits.size(); ++i) {
+    if (near_bifurcation(r.gaits[i])) near += (near.empty() ? "" : ", ") + std::to_string(i);
+  }
+  if (!near.empty()) {
+    out +=
+        "near a bifurcation (an eigenvalue within 1e-3 of +1, -1 or the unit circle; a small change of the "
+        "parameters can change its stability or the number of gaits): " +
+        near + "\n";
+  }
   return out;
 }
 
@@ -140,9 +150,9 @@ std::string fixed_points_json(const FixedPointsReport& r) {
                   g.eig.values[1].imag());
     out += format(
         "\"max_modulus\": %.17g, \"stable\": %s, \"step_length\": %.17g, \"step_time\": %.17g, "
-        "\"speed\": %.17g, \"newton_iterations\": %d, \"residual\": %.3g}",
+        "\"speed\": %.17g, \"newton_iterations\": %d, \"residual\": %.3g, \"near_bifurcation\": %s}",
         g.eig.max_modulus, g.stable ? "true" : "false", g.step_length, g.step_time, g.speed, g.iterations,
-        g.residual);
+        g.residual, near_bifurcation(g) ? "true" : "false");
   }
   out += r.gaits.empty() ? "]}\n" : "\n]}\n";
   return out;

@@ -78,6 +78,13 @@ std::string describe(const Integrator& integrator, double dt) {
   return text;
 }
 
+Parameter parse_parameter_name(const std::string& name) {
+  if (const std::optional<Parameter> p = parse_parameter(name)) return *p;
+  std::string choices;
+  for (Parameter p : kParameters) choices += (choices.empty() ? "" : ", ") + std::string(parameter_name(p));
+  throw Error("unknown parameter '" + name.substr(0, 40) + "' (choose " + choices + ")");
+}
+
 JacobianMethod parse_jacobian(const std::string& name) {
   for (JacobianMethod m : {JacobianMethod::variational, JacobianMethod::differences}) {
     if (name == jacobian_name(m)) return m;

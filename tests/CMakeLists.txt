@@ -23,6 +23,12 @@ slipwalk_test(unit_tests SOURCES unit/grid.cpp unit/model.cpp unit/guards.cpp un
 slipwalk_test(numeric_tests SOURCES numeric/rk4_order.cpp numeric/event_location.cpp numeric/energy.cpp
                              numeric/stride_map.cpp numeric/continuity.cpp numeric/variational.cpp)
 
+# Continuation of gait families and their bifurcations (the gait atlas).
+slipwalk_test(continuation_tests SOURCES numeric/continuation.cpp)
+slipwalk_test(gait_atlas_app_tests SOURCES apps/gait_atlas_app.cpp LIBRARIES slipwalk_h5)
+target_compile_definitions(gait_atlas_app_tests PRIVATE SLIPWALK_GAIT_ATLAS="$<TARGET_FILE:gait_atlas>")
+add_dependencies(gait_atlas_app_tests gait_atlas)
+
 slipwalk_test(regression_tests SOURCES regression/seed_subset.cpp)
 target_compile_definitions(regression_tests PRIVATE SLIPWALK_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
@@ -55,10 +61,10 @@ endif()
 
 # The plotting script, run headless by Python's unittest on files the apps make; a ctest test
 # per test class of tests/plots/test_plots.py.
-foreach(group ScanPlots StatusPlots WalkPlots FixedPointPlots BadInput)
+foreach(group ScanPlots StatusPlots WalkPlots FixedPointPlots AtlasPlots BadInput)
   add_test(NAME "plots: ${group}" COMMAND ${SLIPWALK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plots/test_plots.py -v ${group})
   set_tests_properties("plots: ${group}" PROPERTIES ENVIRONMENT
-    "SLIPWALK_SCAN_GRID=$<TARGET_FILE:scan_grid>;SLIPWALK_FIND_FIXED_POINTS=$<TARGET_FILE:find_fixed_points>;SLIPWALK_WALK=$<TARGET_FILE:walk>;SLIPWALK_PLOT=${PROJECT_SOURCE_DIR}/apps/slipwalk_plot.py;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/matplotlib")
+    "SLIPWALK_SCAN_GRID=$<TARGET_FILE:scan_grid>;SLIPWALK_FIND_FIXED_POINTS=$<TARGET_FILE:find_fixed_points>;SLIPWALK_WALK=$<TARGET_FILE:walk>;SLIPWALK_GAIT_ATLAS=$<TARGET_FILE:gait_atlas>;SLIPWALK_PLOT=${PROJECT_SOURCE_DIR}/apps/slipwalk_plot.py;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/matplotlib")
 endforeach()
 
 # The installed package, used by a project outside this tree as its README says

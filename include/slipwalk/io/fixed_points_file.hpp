@@ -49,7 +49,7 @@ struct FixedPointsReport {
 };
 
 /// The variables on `fixed_point`: one gait each.
-inline constexpr std::array<Field<FixedPoint>, 14> kFixedPointFields{{
+inline constexpr std::array<Field<FixedPoint>, 15> kFixedPointFields{{
     {"energy", "J", "total energy", FieldType::float64, [](const FixedPoint& g, int) { return g.energy; },
      [](FixedPoint& g, int, double v) { g.energy = v; }},
     {"alpha", "rad", "touchdown angle", FieldType::float64, [](const FixedPoint& g, int) { return g.alpha; },
@@ -65,6 +65,14 @@ inline constexpr std::array<Field<FixedPoint>, 14> kFixedPointFields{{
      [](FixedPoint& g, int, double v) { g.stable = v != 0.0; }, nullptr,
      [] {
        return FlagSet{{0, 1}, "unstable stable"};
+     }},
+    {"near_bifurcation", "",
+     "an eigenvalue within 1e-3 of +1 or -1, or of modulus within 1e-3 of 1 (a complex pair)",
+     FieldType::int8, [](const FixedPoint& g, int) { return double(near_bifurcation(g)); },
+     [](FixedPoint&, int, double) {}, // follows from the eigenvalues, which the reader reads
+     nullptr,
+     [] {
+       return FlagSet{{0, 1}, "far near"};
      }},
     {"max_modulus", "1", "largest eigenvalue modulus of the one-stride map", FieldType::float64,
      [](const FixedPoint& g, int) { return g.eig.max_modulus; },

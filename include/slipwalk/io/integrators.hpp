@@ -43,6 +43,10 @@ std::string validate_difference_step(const Integrator& integrator, double map_dt
 /// is RK4's step.
 std::string describe(const Integrator& integrator, double dt);
 
+/// A parameter of the stride map (parameters.hpp) by name; throws Error naming the choices
+/// otherwise.
+Parameter parse_parameter_name(const std::string& name);
+
 /// "variational" or "differences" to JacobianMethod; throws Error naming the choices otherwise.
 JacobianMethod parse_jacobian(const std::string& name);
 
