@@ -25,6 +25,8 @@
 #include <cmath>
 #include <optional>
 
+#include <slipwalk/events.hpp>
+
 namespace slipwalk {
 
 template <class S>
@@ -129,34 +131,6 @@ std::optional<CurvePoint<Value>> point_along(const System& system, const CurvePo
   return CurvePoint<Value>{std::move(c->first), std::move(c->second), std::move(*t)};
 }
 
-namespace detail {
-/// The root of g in [a, b] by the Illinois method (g(a) = g_a > 0 >= g(b) = g_b), to an
-/// interval of `tolerance`: the end on the crossed side. events.hpp's find_crossing does the
-/// same to a few ulps, which along a curve costs twice the corrections for nothing.
-template <class G>
-double illinois(G&& g, double a, double g_a, double b, double g_b, double tolerance) {
-  int kept_side = 0; // +1: the positive end was kept last time, -1: the crossed end
-  for (int iteration = 0; iteration < 100 && b - a > tolerance; ++iteration) {
-    double c = b - g_b * (b - a) / (g_b - g_a);
-    if (!(c > a && c < b)) c = 0.5 * (a + b);
-    const double g_c = g(c);
-    if (g_c > 0.0) {
-      a = c;
-      g_a = g_c;
-      if (kept_side == -1) g_b *= 0.5;
-      kept_side = -1;
-    } else {
-      b = c;
-      g_b = g_c;
-      if (g_c == 0.0) break;
-      if (kept_side == +1) g_a *= 0.5;
-      kept_side = +1;
-    }
-  }
-  return b;
-}
-} // namespace detail
-
 /// Where a function of the curve's points, `f(point)`, changes sign between `from` and the
 /// point `step` further along (f(from) = f_from and f(to) = f_to of opposite signs): the point
 /// at its zero, to `tolerance` in arclength, by the Illinois method with each trial point
@@ -176,7 +150,7 @@ std::optional<CurvePoint<Value>> locate_along(const System& system, const CurveP
     }
     return orient * f(*p);
   };
-  const double s = detail::illinois(g, 0.0, orient * f_from, step, orient * f_to, tolerance);
+  const double s = find_crossing(g, 0.0, orient * f_from, step, orient * f_to, tolerance);
   if (failed) return std::nullopt;
   return point_along(system, from, s, o);
 }

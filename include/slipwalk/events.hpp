@@ -35,14 +35,14 @@ struct HermiteStep {
 ///
 /// Precondition: g_a = g(a) >= 0 >= g_b = g(b) (a guard positive before its event and not
 /// positive after it). Returns the end of the final bracket on the crossed side, so g is not
-/// positive there: the event has happened at the returned time. The bracket shrinks to a few
-/// ulps of its first width; Illinois halves the retained end's value when one end is kept twice in a row, so
-/// convergence is superlinear even where plain regula falsi would stall.
+/// positive there: the event has happened at the returned time. The bracket shrinks to
+/// `tolerance`, by default a few ulps of its first width; Illinois halves the retained end's value when one
+/// end is kept twice in a row, so convergence is superlinear even where plain regula falsi would stall.
 template <class G>
-double find_crossing(G&& g, double a, double g_a, double b, double g_b) {
+double find_crossing(G&& g, double a, double g_a, double b, double g_b, double tolerance = 0.0) {
   if (g_a <= 0.0) return a;
   if (g_b == 0.0) return b;
-  const double tolerance = 4.0 * std::numeric_limits<double>::epsilon() * (b - a);
+  if (!(tolerance > 0.0)) tolerance = 4.0 * std::numeric_limits<double>::epsilon() * (b - a);
   int kept_side = 0; // +1: the positive end was kept last time, -1: the crossed end
   for (int iteration = 0; iteration < 100 && b - a > tolerance; ++iteration) {
     double c = b - g_b * (b - a) / (g_b - g_a);
