@@ -203,11 +203,17 @@ StrideDerivatives stride_derivatives(const WalkSettings& settings, double energy
                                      const Walkers& walkers = {}) {
   if constexpr (std::is_same_v<Walkers, Rk4Walkers>) {
     if (options.method == JacobianMethod::variational) {
+      // Only the columns asked for: each costs as much as a column of dP/dz. One or two
+      // parameters (a family, a curve) get a tangent of their own size.
       if (parameters.none()) return detail::variational_stride<0>(settings, energy, z, {});
-      if (parameters.count() == 1) {
+      if (parameters.count() <= 2) {
+        std::array<Parameter, 2> asked{};
+        int n = 0;
         for (Parameter p : kParameters) {
-          if (parameters.test(index_of(p))) return detail::variational_stride<1>(settings, energy, z, {p});
+          if (parameters.test(index_of(p))) asked[static_cast<std::size_t>(n++)] = p;
         }
+        if (n == 1) return detail::variational_stride<1>(settings, energy, z, {asked[0]});
+        return detail::variational_stride<2>(settings, energy, z, asked);
       }
       StrideDerivatives d = detail::variational_stride<kParameterCount>(settings, energy, z, kParameters);
       for (Parameter p : kParameters) {

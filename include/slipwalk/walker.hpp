@@ -53,8 +53,9 @@ class BasicWalker : public PhaseMachine<BasicWalker<Tangent>> {
   void step(Observer& observer) {
     this->start(observer);
     if (this->status_ != Status::running) return;
-    const State<> end = advance(this->settings_.dt);
-    finish_step(end, this->evaluate(end), observer);
+    Evaluation<> at_end;
+    const State<> end = advance(this->settings_.dt, at_end);
+    finish_step(end, at_end, observer);
   }
 
   /// RK4 steps taken, including the partial steps to events.
@@ -96,13 +97,13 @@ class BasicWalker : public PhaseMachine<BasicWalker<Tangent>> {
           first_tau = tau;
         }
       }
-      flow.s = advance(first_tau);
+      Evaluation<> at_event;
+      flow.s = advance(first_tau, at_event);
       flow.t += first_tau;
       if constexpr (kTangent) {
         tangent_.accept();
-        const Evaluation<> at = this->evaluate(flow.s);
-        tangent_.cross(guard_gradient(*first, flow.s, at, this->mode_, settings.touchdown_angle),
-                       at.derivative);
+        tangent_.cross(guard_gradient(*first, flow.s, at_event, this->mode_, settings.touchdown_angle),
+                       at_event.derivative);
       }
       this->apply(*first, observer);
     }
@@ -110,14 +111,17 @@ class BasicWalker : public PhaseMachine<BasicWalker<Tangent>> {
   }
 
  private:
-  /// The state after an RK4 step of length h [s] from the flow's; with a tangent, the tangent's
-  /// too, pending until accepted.
-  State<> advance(double h) {
+  /// The state after an RK4 step of length h [s] from the flow's, and its evaluation in `at_end`;
+  /// with a tangent, the tangent's too, pending until accepted (the tangent evaluates the end
+  /// itself, to keep its legs' terms for the next step).
+  State<> advance(double h, Evaluation<>& at_end) {
     if constexpr (kTangent) {
-      return tangent_.step(this->flow_.s, this->flow_.f, h, this->mode_, this->clipping_);
+      return tangent_.step(this->flow_.s, this->flow_.f, h, this->mode_, this->clipping_, at_end);
     } else {
-      return rk4_step([this](const State<>& s) { return this->evaluate(s).derivative; }, this->flow_.s,
-                      this->flow_.f, h);
+      const State<> end = rk4_step([this](const State<>& s) { return this->evaluate(s).derivative; },
+                                   this->flow_.s, this->flow_.f, h);
+      at_end = this->evaluate(end);
+      return end;
     }
   }
 
