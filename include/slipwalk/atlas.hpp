@@ -159,14 +159,13 @@ std::vector<BoundaryCurve> follow_boundaries(const Families& families, const Wal
     const Bifurcation& b = families.bifurcations[i];
     if (!starts_boundary(b)) continue;
     const auto [settings, energy] = map_point_of(base, b.at);
-    const BifurcationSystem<Walkers> probe{
-        {settings, energy, b.family, {box.parameters[0], box.parameters[1]}, o.derivatives, walkers},
-        b.kind,
-        o.difference_step,
-        {}};
-    const Eigen::VectorXd x = curve_unknowns(probe, b);
-    if (std::any_of(curves.begin(), curves.end(),
-                    [&](const BoundaryCurve& c) { return on_boundary_curve(c, b.kind, b.family, x); })) {
+    const std::optional<BifurcationSystem<Walkers>> probe =
+        curve_system(settings, energy, b, box, o, walkers);
+    if (!probe) continue;
+    const Eigen::VectorXd x = curve_unknowns(*probe, b);
+    if (std::any_of(curves.begin(), curves.end(), [&](const BoundaryCurve& c) {
+          return on_boundary_curve(c, *probe, x, o.continuation);
+        })) {
       continue;
     }
     std::optional<BoundaryCurve> c = follow_curve(settings, energy, b, box, o, walkers);

@@ -168,11 +168,13 @@ struct BifurcationSystem {
 
 namespace detail {
 
-/// Whether `x` lies on the curve through `xs` (unit tangents `ts`): on some segment, at the
-/// interpolant's point where the parameter coordinate that changes most along the segment
-/// equals x's, every unknown within `tolerance` of x's.
-inline bool on_curve(const std::vector<Eigen::VectorXd>& xs, const std::vector<Eigen::VectorXd>& ts,
-                     Eigen::Index first_parameter, const Eigen::VectorXd& x, double tolerance) {
+/// The interpolant of the curve through `xs` (unit tangents `ts`) near x, with the coordinate
+/// it was matched in: on each segment, at the point where the parameter coordinate that changes
+/// most along the segment equals x's, where every unknown is within `tolerance` of x's.
+inline std::vector<std::pair<Eigen::VectorXd, Eigen::Index>> curve_near(
+    const std::vector<Eigen::VectorXd>& xs, const std::vector<Eigen::VectorXd>& ts,
+    Eigen::Index first_parameter, const Eigen::VectorXd& x, double tolerance) {
+  std::vector<std::pair<Eigen::VectorXd, Eigen::Index>> near;
   for (std::size_t i = 0; i + 1 < xs.size(); ++i) {
     const Eigen::VectorXd& xa = xs[i];
     const Eigen::VectorXd& xb = xs[i + 1];
@@ -189,21 +191,13 @@ inline bool on_curve(const std::vector<Eigen::VectorXd>& xs, const std::vector<E
       const double mid = 0.5 * (lo + hi);
       ((hermite(xa, ts[i], xb, ts[i + 1], h, mid)(c) - x(c)) * sign < 0.0 ? lo : hi) = mid;
     }
-    if ((hermite(xa, ts[i], xb, ts[i + 1], h, 0.5 * (lo + hi)) - x).cwiseAbs().maxCoeff() < tolerance)
-      return true;
+    Eigen::VectorXd at = hermite(xa, ts[i], xb, ts[i + 1], h, 0.5 * (lo + hi));
+    if ((at - x).cwiseAbs().maxCoeff() < tolerance) near.emplace_back(std::move(at), c);
   }
-  return false;
+  return near;
 }
 
 } // namespace detail
-
-/// Whether the unknowns x of a bifurcation of `kind` on a family of `family` lie on `curve`.
-inline bool on_boundary_curve(const BoundaryCurve& curve, BifurcationKind kind, FamilyKind family,
-                              const Eigen::VectorXd& x) {
-  if (curve.kind != kind || curve.family != family || curve.x.empty() || curve.x[0].size() != x.size())
-    return false;
-  return detail::on_curve(curve.x, curve.tangents, x.size() - 2, x, 1e-6);
-}
 
 /// The unknowns of bifurcation `b` (located on a family in one of `box`'s parameters) in the
 /// curve system of `box` at the map point (settings, energy).
@@ -215,6 +209,46 @@ Eigen::VectorXd curve_unknowns(const BifurcationSystem<Walkers>& system, const B
   return system.gait.unknowns(b.at.z, s, e);
 }
 
+/// The defining system of the curve of bifurcation `b` over `box` at the map point
+/// (settings, energy) where b was located, with the symmetric family's normal oriented at b (by
+/// its y part, or its first parameter's at a fold); none where b's gait cannot be evaluated.
+template <class Walkers = Rk4Walkers>
+std::optional<BifurcationSystem<Walkers>> curve_system(const WalkSettings& settings, double energy,
+                                                       const Bifurcation& b, const ParameterBox& box,
+                                                       const CurveOptions& o, const Walkers& walkers = {}) {
+  BifurcationSystem<Walkers> system{
+      {settings, energy, b.family, {box.parameters[0], box.parameters[1]}, o.derivatives, walkers},
+      b.kind,
+      o.difference_step,
+      {}};
+  if (b.family == FamilyKind::symmetric) {
+    const GaitValue v = system.gait.evaluate(curve_unknowns(system, b));
+    if (!v.ok) return std::nullopt;
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(system.size());
+    e(b.kind == BifurcationKind::fold ? 1 : 0) = 1.0;
+    system.reference = symmetric_normal(v, e).n;
+  }
+  return system;
+}
+
+/// Whether the unknowns x of a bifurcation lie on `curve`, `system` being the bifurcation's own
+/// curve system: the curve's point at x's coordinate, corrected onto the curve from its
+/// interpolant there (where that is within kNearFamily of x), is within kSameFamily of x.
+template <class Walkers>
+bool on_boundary_curve(const BoundaryCurve& curve, const BifurcationSystem<Walkers>& system,
+                       const Eigen::VectorXd& x, const ContinuationOptions& o) {
+  if (curve.kind != system.kind || curve.family != system.gait.kind || curve.x.empty() ||
+      curve.x[0].size() != x.size())
+    return false;
+  for (const auto& [near, c] : detail::curve_near(curve.x, curve.tangents, x.size() - 2, x, kNearFamily)) {
+    Eigen::VectorXd fix = Eigen::VectorXd::Zero(x.size());
+    fix(c) = 1.0;
+    const auto on = correct(system, near, x, fix, o);
+    if (on && (on->first - x).cwiseAbs().maxCoeff() < kSameFamily) return true;
+  }
+  return false;
+}
+
 /// Follows the curve of bifurcation `b` (not an end) over `box` from the map point
 /// (settings, energy) where b was located; none where its defining system cannot be solved
 /// there. Deterministic for any number of threads.
@@ -224,22 +258,12 @@ std::optional<BoundaryCurve> follow_curve(const WalkSettings& settings, double e
                                           const Walkers& walkers = {}) {
   using Value = typename BifurcationSystem<Walkers>::Value;
   using Point = CurvePoint<Value>;
-  BifurcationSystem<Walkers> system{
-      {settings, energy, b.family, {box.parameters[0], box.parameters[1]}, o.derivatives, walkers},
-      b.kind,
-      o.difference_step,
-      {}};
+  std::optional<BifurcationSystem<Walkers>> made = curve_system(settings, energy, b, box, o, walkers);
+  if (!made) return std::nullopt;
+  BifurcationSystem<Walkers>& system = *made;
   const Eigen::Index n = system.size();
   const Eigen::Index q1 = n - 2;
   const Eigen::VectorXd x0 = curve_unknowns(system, b);
-  if (b.family == FamilyKind::symmetric) {
-    // The normal at the start, oriented by its y part (or its first parameter's at a fold).
-    const GaitValue v = system.gait.evaluate(x0);
-    if (!v.ok) return std::nullopt;
-    Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
-    e(b.kind == BifurcationKind::fold ? 1 : 0) = 1.0;
-    system.reference = symmetric_normal(v, e).n;
-  }
   // Fix the second parameter at the start: the point is then the one b located.
   Eigen::VectorXd fix = Eigen::VectorXd::Zero(n);
   fix(n - 1) = 1.0;
@@ -271,9 +295,11 @@ std::optional<BoundaryCurve> follow_curve(const WalkSettings& settings, double e
     const auto visit = [&](const Point& a, const Point& bpt, double step) {
       const auto along = [&](const Point& p) { return s + a.tangent.dot(p.x - a.x); };
       std::optional<Point> end;
+      bool unresolved = false; // a bound crossed but not located: retry a shorter step
       const auto bound = [&](EndReason r, double fa, double fb, auto f) {
         if (fb > 0.0) return;
-        auto p = locate_along(system, a, step, fa, fb, f, co);
+        auto p = bound_crossing(system, a, step, fa, fb, f, co);
+        if (!p) unresolved = true;
         if (p && (!end || along(*p) < along(*end))) {
           end = std::move(p);
           why = {r, Status::running, {}};
@@ -291,6 +317,7 @@ std::optional<BoundaryCurve> follow_curve(const WalkSettings& settings, double e
                                                       : EndReason::stops_bounding,
             margin(a.value.gait.map_jacobian), margin(bpt.value.gait.map_jacobian),
             [&](const Point& p) { return margin(p.value.gait.map_jacobian); });
+      if (unresolved) return Step::shorter;
       if (end) {
         points.push_back(std::move(*end));
         lengths.push_back(along(points.back()));

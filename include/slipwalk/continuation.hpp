@@ -155,6 +155,18 @@ std::optional<CurvePoint<Value>> locate_along(const System& system, const CurveP
   return point_along(system, from, s, o);
 }
 
+/// Where a bound of the walk, f(point) > 0 inside, is reached on the step from `from` (f = f_from)
+/// to the point `step` further (f = f_to <= 0): `from` itself where it is not inside (the walk
+/// starts on the bound, or reached it), else the crossing located by locate_along; nothing
+/// where that fails (the caller then retries a shorter step rather than walk past the bound).
+template <ContinuationSystem System, class Value, class F>
+std::optional<CurvePoint<Value>> bound_crossing(const System& system, const CurvePoint<Value>& from,
+                                                double step, double f_from, double f_to, F f,
+                                                const ContinuationOptions& o) {
+  if (f_from <= 0.0) return from;
+  return locate_along(system, from, step, f_from, f_to, f, o);
+}
+
 /// What a visitor of walk_curve makes of a step.
 enum class Step : std::int8_t {
   accept,  ///< go on from the new point

@@ -24,8 +24,9 @@
 /// control's smallest step), where the stride's contact sequence changes, where a period-two
 /// family meets the period-one family again, or where it closes on itself.
 ///
-/// A start that lies on a family already followed (of the same kind, within kSameFamily at the
-/// same parameter) is not followed again: each family is reported once.
+/// A start that lies on a family already followed (of the same kind, within kSameFamily of the
+/// family's point at the same parameter, found by correcting the family's interpolant there
+/// onto it) is not followed again: each family is reported once.
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
@@ -116,6 +117,12 @@ struct Branch {
 /// from one start anyway; two gaits this close at one parameter are one gait.
 inline constexpr double kSameFamily = 1e-6;
 
+/// How far [m, m/s] the interpolant between a family's points may be from the family: a start
+/// nearer than this to it is corrected onto the family at the start's parameter and compared
+/// there (the interpolant's own error, some h^4 / 384 at steps h up to 0.1 in the scaled
+/// unknowns, is far above kSameFamily).
+inline constexpr double kNearFamily = 1e-4;
+
 struct FamilyOptions {
   Parameter parameter = Parameter::alpha;
   double min = 0.0; ///< range of the parameter [its units]
@@ -198,9 +205,11 @@ inline Eigen::VectorXd hermite(const Eigen::VectorXd& a, const Eigen::VectorXd& 
   return (2 * u3 - 3 * u2 + 1) * a + h * (u3 - 2 * u2 + u) * ta + (-2 * u3 + 3 * u2) * b + h * (u3 - u2) * tb;
 }
 
-/// Whether the unknowns `x` (state then the one parameter last) lie on the branch: some
-/// segment spans x's parameter and its interpolant there is within kSameFamily of x's state.
-inline bool on_branch(const Branch& b, const Eigen::VectorXd& x) {
+/// The interpolant of the branch at the parameter of the unknowns `x` (state then the one
+/// parameter last), on each segment that spans x's parameter where it lies within `tolerance`
+/// of x's state.
+inline std::vector<Eigen::VectorXd> branch_near(const Branch& b, const Eigen::VectorXd& x, double tolerance) {
+  std::vector<Eigen::VectorXd> near;
   const Eigen::Index qi = x.size() - 1;
   for (std::size_t i = 0; i + 1 < b.x.size(); ++i) {
     const Eigen::VectorXd& xa = b.x[i];
@@ -217,10 +226,10 @@ inline bool on_branch(const Branch& b, const Eigen::VectorXd& x) {
       const double q = hermite(xa, b.tangents[i], xb, b.tangents[i + 1], h, mid)(qi);
       ((q - x(qi)) * sign < 0.0 ? lo : hi) = mid;
     }
-    const Eigen::VectorXd at = hermite(xa, b.tangents[i], xb, b.tangents[i + 1], h, 0.5 * (lo + hi));
-    if ((at.head(qi) - x.head(qi)).cwiseAbs().maxCoeff() < kSameFamily) return true;
+    Eigen::VectorXd at = hermite(xa, b.tangents[i], xb, b.tangents[i + 1], h, 0.5 * (lo + hi));
+    if ((at.head(qi) - x.head(qi)).cwiseAbs().maxCoeff() < tolerance) near.push_back(std::move(at));
   }
-  return false;
+  return near;
 }
 
 inline std::string format_number(double v) {
@@ -391,9 +400,11 @@ class FamilyTracer {
       // height): the first crossed ends the walk.
       std::optional<Point> end_point;
       EndReason end_reason = EndReason::none;
+      bool unresolved = false; // a bound crossed but not located: retry a shorter step
       const auto bound = [&](EndReason r, double fa, double fb, auto f) {
         if (fb > 0.0) return;
-        auto p = locate_along(system, a, step, fa, fb, f, c);
+        auto p = bound_crossing(system, a, step, fa, fb, f, c);
+        if (!p) unresolved = true;
         if (p && (!end_point || along(*p) < along(*end_point))) {
           end_point = std::move(p);
           end_reason = r;
@@ -409,6 +420,7 @@ class FamilyTracer {
       if (b.value.z.vy <= 0.0) {
         bound(EndReason::reaches_touchdown, touchdown_margin(a), touchdown_margin(b), touchdown_margin);
       }
+      if (unresolved) return Step::shorter;
       if (b.value.stride.touchdowns != touchdowns || b.value.stride.takeoffs != takeoffs) {
         end_at({EndReason::contact_sequence, Status::running,
                 std::to_string(b.value.stride.touchdowns) + " touchdowns, " +
@@ -513,9 +525,20 @@ class FamilyTracer {
     return detail::GaitPoint{c->first, c->second, t};
   }
 
+  /// Whether x lies on a family of `kind` followed already: the family's point at x's parameter,
+  /// corrected from its interpolant there (where that is within kNearFamily of x), is within
+  /// kSameFamily of x.
   bool on_existing(FamilyKind kind, const Eigen::VectorXd& x) const {
+    const GaitSystem<Walkers> system = system_of(kind);
+    const Eigen::Index qi = x.size() - 1;
+    Eigen::VectorXd fix_q = Eigen::VectorXd::Zero(x.size());
+    fix_q(qi) = 1.0;
     for (const Branch& b : result_.branches) {
-      if (b.kind == kind && detail::on_branch(b, x)) return true;
+      if (b.kind != kind) continue;
+      for (const Eigen::VectorXd& near : detail::branch_near(b, x, kNearFamily)) {
+        const auto on = correct(system, near, x, fix_q, o_.continuation);
+        if (on && (on->first.head(qi) - x.head(qi)).cwiseAbs().maxCoeff() < kSameFamily) return true;
+      }
     }
     return false;
   }
