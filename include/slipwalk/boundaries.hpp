@@ -290,7 +290,7 @@ std::optional<BoundaryCurve> follow_curve(const WalkSettings& settings, double e
     const Eigen::VectorXd reference = system.reference;
     double s = 0.0;
     detail::Ending why;
-    const Eigen::VectorXd first = start.x;
+    const Point first = start;
     const auto margin = stability_margin(b.kind);
     const auto visit = [&](const Point& a, const Point& bpt, double step) {
       const auto along = [&](const Point& p) { return s + a.tangent.dot(p.x - a.x); };
@@ -323,12 +323,9 @@ std::optional<BoundaryCurve> follow_curve(const WalkSettings& settings, double e
         lengths.push_back(along(points.back()));
         return Step::stop;
       }
-      if (points.size() > 2) {
-        const double ahead = a.tangent.dot(first - a.x);
-        if (ahead > 0.0 && ahead <= step && (first - a.x - ahead * a.tangent).norm() < 1e-6) {
-          why = {EndReason::closes, Status::running, {}};
-          return Step::stop;
-        }
+      if (points.size() > 2 && passes_through(a, bpt, first, kNearFamily)) {
+        why = {EndReason::closes, Status::running, {}};
+        return Step::stop;
       }
       s += step;
       points.push_back(bpt);

@@ -167,6 +167,49 @@ std::optional<CurvePoint<Value>> bound_crossing(const System& system, const Curv
   return locate_along(system, from, step, f_from, f_to, f, o);
 }
 
+namespace detail {
+
+/// The cubic Hermite interpolant of the curve between two of its points, at arclength
+/// fraction u in [0, 1] of the chord-length step h.
+inline Eigen::VectorXd hermite(const Eigen::VectorXd& a, const Eigen::VectorXd& ta, const Eigen::VectorXd& b,
+                               const Eigen::VectorXd& tb, double h, double u) {
+  const double u2 = u * u;
+  const double u3 = u2 * u;
+  return (2 * u3 - 3 * u2 + 1) * a + h * (u3 - 2 * u2 + u) * ta + (-2 * u3 + 3 * u2) * b + h * (u3 - u2) * tb;
+}
+
+} // namespace detail
+
+/// Whether the step from `a` to `b` passes through the point `p` of the curve, in p's direction:
+/// p within `tolerance` of the step's cubic Hermite interpolant (whose error, unlike a straight
+/// line's, is far below the tolerance), their tangents within 25 degrees. A walk that passes its
+/// start has closed on itself.
+template <class Value>
+bool passes_through(const CurvePoint<Value>& a, const CurvePoint<Value>& b, const CurvePoint<Value>& p,
+                    double tolerance) {
+  const double h = (b.x - a.x).norm();
+  const double ahead = a.tangent.dot(p.x - a.x);
+  if (!(ahead > 0.0 && ahead <= h) || a.tangent.dot(p.tangent) < 0.9) return false;
+  // The interpolant's point nearest p, by golden-section search on the distance.
+  const auto distance = [&](double u) {
+    return (detail::hermite(a.x, a.tangent, b.x, b.tangent, h, u) - p.x).squaredNorm();
+  };
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double lo = 0.0;
+  double hi = 1.0;
+  for (int k = 0; k < 60; ++k) {
+    const double u1 = hi - g * (hi - lo);
+    const double u2 = lo + g * (hi - lo);
+    if (distance(u1) < distance(u2)) {
+      hi = u2;
+    } else {
+      lo = u1;
+    }
+  }
+  return (detail::hermite(a.x, a.tangent, b.x, b.tangent, h, 0.5 * (lo + hi)) - p.x).cwiseAbs().maxCoeff() <
+         tolerance;
+}
+
 /// What a visitor of walk_curve makes of a step.
 enum class Step : std::int8_t {
   accept,  ///< go on from the new point

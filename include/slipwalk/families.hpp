@@ -196,15 +196,6 @@ inline Eigen::VectorXd convert_unknowns(const Eigen::VectorXd& x, FamilyKind fro
   return out;
 }
 
-/// The cubic Hermite interpolant of the curve between two of its points, at arclength
-/// fraction u in [0, 1] of the chord-length step h.
-inline Eigen::VectorXd hermite(const Eigen::VectorXd& a, const Eigen::VectorXd& ta, const Eigen::VectorXd& b,
-                               const Eigen::VectorXd& tb, double h, double u) {
-  const double u2 = u * u;
-  const double u3 = u2 * u;
-  return (2 * u3 - 3 * u2 + 1) * a + h * (u3 - 2 * u2 + u) * ta + (-2 * u3 + 3 * u2) * b + h * (u3 - u2) * tb;
-}
-
 /// The interpolant of the branch at the parameter of the unknowns `x` (state then the one
 /// parameter last), on each segment that spans x's parameter where it lies within `tolerance`
 /// of x's state.
@@ -491,13 +482,9 @@ class FamilyTracer {
         return Step::stop;
       }
       // Closed on itself: the start lies within this step, on the curve.
-      if (w.points.size() > 2) {
-        const double ahead = a.tangent.dot(first.x - a.x);
-        if (ahead > 0.0 && ahead <= step && (first.x - a.x - ahead * a.tangent).norm() < kSameFamily &&
-            a.tangent.dot(first.tangent) > 0.9) {
-          end_at({EndReason::closes, Status::running, {}}, a, s);
-          return Step::stop;
-        }
+      if (w.points.size() > 2 && passes_through(a, b, first, kNearFamily)) {
+        end_at({EndReason::closes, Status::running, {}}, a, s);
+        return Step::stop;
       }
       s += step;
       w.points.push_back(b);

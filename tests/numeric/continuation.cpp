@@ -237,6 +237,22 @@ TEST_CASE("At a located fold det(J - I) = 0 to 1e-8, the family turns back, and 
   }
 }
 
+TEST_CASE("Each family is followed once: no bifurcation is located twice", "[numeric][continuation][fold]") {
+  // At 810 J the point search finds several gaits of one family; a start on a family followed
+  // already is not followed again, so no fold, flip or branch point appears twice.
+  const Families& f = at_810(1.0);
+  for (std::size_t i = 0; i < f.bifurcations.size(); ++i) {
+    for (std::size_t j = i + 1; j < f.bifurcations.size(); ++j) {
+      const Bifurcation& a = f.bifurcations[i];
+      const Bifurcation& b = f.bifurcations[j];
+      if (a.kind != b.kind || a.kind == BifurcationKind::end || a.family != b.family) continue;
+      INFO(bifurcation_kind_name(a.kind) << " at alpha = " << a.at.parameter(Parameter::alpha));
+      CHECK(std::max(std::fabs(a.at.parameter(Parameter::alpha) - b.at.parameter(Parameter::alpha)),
+                     std::fabs(a.at.z.y - b.at.z.y)) > 1e-6);
+    }
+  }
+}
+
 TEST_CASE("A fold moves by less than 1e-8 in alpha when the continuation step is halved",
           "[numeric][continuation][fold]") {
   check_step_independence(at_810(1.0), at_810(0.5), BifurcationKind::fold);
@@ -388,6 +404,25 @@ TEST_CASE("Every point of a Neimark-Sacker curve in (alpha, E) satisfies its def
                      std::fabs(g.parameter(Parameter::energy) - energy) < 1e-7);
   }
   CHECK(through_start);
+  // It stays in the box, and an end on its edge lies on the edge.
+  for (const CurveSample& p : curve->points) {
+    for (int k = 0; k < 2; ++k) {
+      const double v = p.gait.parameter(box.parameters[k]);
+      CHECK(v >= box.min[k] - 1e-9);
+      CHECK(v <= box.max[k] + 1e-9);
+    }
+  }
+  for (int side = 0; side < 2; ++side) {
+    if (curve->ends[side] != EndReason::range_start && curve->ends[side] != EndReason::range_end) continue;
+    const GaitSample& g = (side == 0 ? curve->points.front() : curve->points.back()).gait;
+    double distance = 1.0;
+    for (int k = 0; k < 2; ++k) {
+      const double v = g.parameter(box.parameters[k]);
+      distance = std::min({distance, std::fabs(v - box.min[k]) / continuation_scale(box.parameters[k]),
+                           std::fabs(v - box.max[k]) / continuation_scale(box.parameters[k])});
+    }
+    CHECK(distance < 1e-9);
+  }
   // A curve in two parameters: the energy changes along it.
   CHECK(lowest < energy - 1.0);
 }
