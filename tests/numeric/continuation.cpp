@@ -220,8 +220,10 @@ void check_step_independence(const Families& full, const Families& half, Bifurca
 
 } // namespace
 
-TEST_CASE("At a located fold det(J - I) = 0 to 1e-8, the family turns back, and it is no branch point",
-          "[numeric][continuation][fold]") {
+TEST_CASE(
+    "At a located fold det(J - I) = 0 to 1e-8, the family turns back, it is no branch point, and none is "
+    "located twice",
+    "[numeric][continuation][fold]") {
   const Families& f = at_810(1.0);
   const std::vector<Bifurcation> folds = of_kind(f, BifurcationKind::fold);
   REQUIRE(!folds.empty());
@@ -235,12 +237,8 @@ TEST_CASE("At a located fold det(J - I) = 0 to 1e-8, the family turns back, and 
         CHECK(std::fabs(bp.at.parameter(Parameter::alpha) - b.at.parameter(Parameter::alpha)) > 1e-6);
     }
   }
-}
-
-TEST_CASE("Each family is followed once: no bifurcation is located twice", "[numeric][continuation][fold]") {
   // At 810 J the point search finds several gaits of one family; a start on a family followed
   // already is not followed again, so no fold, flip or branch point appears twice.
-  const Families& f = at_810(1.0);
   for (std::size_t i = 0; i < f.bifurcations.size(); ++i) {
     for (std::size_t j = i + 1; j < f.bifurcations.size(); ++j) {
       const Bifurcation& a = f.bifurcations[i];
