@@ -1,26 +1,13 @@
 #include <slipwalk/io/atlas_file.hpp>
 
 #include <complex>
-#include <cstdio>
-#include <numeric>
 
 #include "file_header.hpp"
 #include "h5.hpp"
+#include "text.hpp"
 
 namespace slipwalk {
 namespace {
-
-std::string format(const char* pattern, auto... values) {
-  char buffer[512];
-  std::snprintf(buffer, sizeof buffer, pattern, values...);
-  return buffer;
-}
-
-std::vector<std::int32_t> index(std::size_t n) {
-  std::vector<std::int32_t> v(n);
-  std::iota(v.begin(), v.end(), 0);
-  return v;
-}
 
 template <class T, class Item, class F>
 std::vector<T> each(const std::vector<Item>& items, F f) {
@@ -110,8 +97,6 @@ std::string json_text(const std::string& s) {
   return out + "\"";
 }
 
-std::string complex_text(std::complex<double> z) { return format("%9.6f%+9.6fi", z.real(), z.imag()); }
-
 Parameter family_parameter(const AtlasSpec& s) { return s.mode == "region" ? s.region[0] : s.vary; }
 
 } // namespace
@@ -154,9 +139,9 @@ void write_atlas_file(const std::string& path, const AtlasReport& r, const Prove
       }
     }
     file.group("branches");
-    file.dimension<std::int32_t>("branches/point", index(points.size()), "", "point of a family");
-    file.dimension<std::int32_t>("branches/eig", index(2), "", "eigenvalue number, largest modulus first");
-    file.dimension<std::int32_t>("branches/branch", index(f.branches.size()), "", "family of gaits");
+    file.dimension<std::int32_t>("branches/point", index_values(points.size()), "", "point of a family");
+    file.dimension<std::int32_t>("branches/eig", index_values(2), "", "eigenvalue number, largest modulus first");
+    file.dimension<std::int32_t>("branches/branch", index_values(f.branches.size()), "", "family of gaits");
     const std::vector<std::string> d{"branches/point"};
     file.variable<std::int32_t>("branches/branch_of_point", d, owner, "the family the point belongs to");
     write_gait_columns(file, "branches", "point", points);
@@ -191,9 +176,9 @@ void write_atlas_file(const std::string& path, const AtlasReport& r, const Prove
   {
     const std::vector<Bifurcation>& b = f.bifurcations;
     file.group("bifurcations");
-    file.dimension<std::int32_t>("bifurcations/bifurcation", index(b.size()), "",
+    file.dimension<std::int32_t>("bifurcations/bifurcation", index_values(b.size()), "",
                                  "located bifurcation or end");
-    file.dimension<std::int32_t>("bifurcations/eig", index(2), "",
+    file.dimension<std::int32_t>("bifurcations/eig", index_values(2), "",
                                  "eigenvalue number, largest modulus first");
     const std::vector<std::string> d{"bifurcations/bifurcation"};
     flags_of_kinds(
@@ -243,10 +228,10 @@ void write_atlas_file(const std::string& path, const AtlasReport& r, const Prove
       }
     }
     file.group("curves");
-    file.dimension<std::int32_t>("curves/curve_point", index(points.size()), "",
+    file.dimension<std::int32_t>("curves/curve_point", index_values(points.size()), "",
                                  "point of a bifurcation curve");
-    file.dimension<std::int32_t>("curves/eig", index(2), "", "eigenvalue number, largest modulus first");
-    file.dimension<std::int32_t>("curves/curve", index(c.size()), "",
+    file.dimension<std::int32_t>("curves/eig", index_values(2), "", "eigenvalue number, largest modulus first");
+    file.dimension<std::int32_t>("curves/curve", index_values(c.size()), "",
                                  "bifurcation curve in the region's plane");
     const std::vector<std::string> d{"curves/curve_point"};
     file.variable<std::int32_t>("curves/curve_of_point", d, owner, "the curve the point belongs to");

@@ -2,24 +2,16 @@
 
 #include <cmath>
 #include <complex>
-#include <cstdio>
 
 #include <slipwalk/limits.hpp>
 
 #include <slipwalk/io/error.hpp>
 #include "file_header.hpp"
 #include "h5.hpp"
+#include "text.hpp"
 
 namespace slipwalk {
 namespace {
-
-std::string format(const char* pattern, auto... values) {
-  char buffer[512];
-  std::snprintf(buffer, sizeof buffer, pattern, values...);
-  return buffer;
-}
-
-std::string complex_text(std::complex<double> z) { return format("%9.6f%+9.6fi", z.real(), z.imag()); }
 
 double positive_attribute(const h5::Reader& file, const std::string& name) {
   const double v = file.double_attribute(name);

@@ -194,6 +194,13 @@ extern "C" void* image_memcpy(void* destination, const void* source, std::size_t
 
 extern "C" void* image_realloc(void* memory, std::size_t size, H5FD_file_image_op_t, void* udata) {
   Image& image = *static_cast<Image*>(udata);
+  // A new file's first buffer. Where a file is already at the path, H5Fcreate has first opened
+  // it tentatively (to see whether it is open already), read it in through image_malloc and
+  // closed it, and image_free kept that buffer as if it were the file's: it is ours to free.
+  if (memory == nullptr && image.memory != nullptr) {
+    std::free(image.memory);
+    image = {};
+  }
   void* grown = std::realloc(memory, size);
   if (grown == nullptr) return nullptr; // HDF5 reports it; `memory` is still ours
   image.memory = grown;
@@ -262,7 +269,7 @@ void write_attribute(hid_t object, const std::string& name, std::span<const std:
   write_attribute_raw(object, name, H5T_NATIVE_INT8, values.size(), values.data());
 }
 
-void write_flags(hid_t dataset, const Flags& flags) {
+void write_flags(hid_t dataset, const FlagSet& flags) {
   write_attribute(dataset, "flag_values", std::span<const std::int8_t>(flags.values));
   write_attribute(dataset, "flag_meanings", flags.meanings);
 }
@@ -527,7 +534,7 @@ std::vector<T> Reader::read(const std::string& name, const std::vector<hsize_t>&
 }
 
 std::vector<std::int8_t> Reader::read_flags(const std::string& name, const std::vector<hsize_t>& expected,
-                                            const Flags& flags) const {
+                                            const FlagSet& flags) const {
   std::vector<std::int8_t> values = read<std::int8_t>(name, expected);
   const Id ds = open_dataset(name);
   const std::string where = path_ + ": " + name;

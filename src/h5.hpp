@@ -76,31 +76,13 @@ void write_attribute(hid_t object, const std::string& name, double value);
 void write_attribute(hid_t object, const std::string& name, std::int64_t value);
 void write_attribute(hid_t object, const std::string& name, std::span<const std::int8_t> values);
 
-/// The values of an int8 enumeration as CF writes them: `flag_values`, and `flag_meanings`, the
-/// name of each, space-separated.
-struct Flags {
-  std::vector<std::int8_t> values;
-  std::string meanings;
-};
-
-template <class Enum, std::size_t N, class Name>
-Flags flags_of(const std::array<Enum, N>& all, Name name) {
-  Flags f;
-  for (Enum e : all) {
-    f.values.push_back(static_cast<std::int8_t>(e));
-    if (!f.meanings.empty()) f.meanings += ' ';
-    f.meanings += name(e);
-  }
-  return f;
-}
-
 /// CF `flag_values` and `flag_meanings` on `dataset`.
-void write_flags(hid_t dataset, const Flags& flags);
+void write_flags(hid_t dataset, const FlagSet& flags);
 
 /// write_flags of the enumeration whose values are `all` and names `name`.
 template <class Enum, std::size_t N, class Name>
 void write_flags(hid_t dataset, const std::array<Enum, N>& all, Name name) {
-  write_flags(dataset, flags_of(all, name));
+  write_flags(dataset, flag_set(all, name));
 }
 
 /// The memory of a file being written (see h5.cpp).
@@ -178,13 +160,13 @@ class Reader {
   /// The int8 enumeration `name` of `expected` shape, whose `flag_values` and `flag_meanings`
   /// must be `flags` and whose every value one of them.
   std::vector<std::int8_t> read_flags(const std::string& name, const std::vector<hsize_t>& expected,
-                                      const Flags& flags) const;
+                                      const FlagSet& flags) const;
 
   /// read_flags as the enumeration itself, `all` its values and `name` their names.
   template <class Enum, std::size_t N, class Name>
   std::vector<Enum> read_enum(const std::string& variable, const std::vector<hsize_t>& expected,
                               const std::array<Enum, N>& all, Name name) const {
-    const std::vector<std::int8_t> raw = read_flags(variable, expected, flags_of(all, name));
+    const std::vector<std::int8_t> raw = read_flags(variable, expected, flag_set(all, name));
     std::vector<Enum> values(raw.size());
     for (std::size_t i = 0; i < raw.size(); ++i) values[i] = static_cast<Enum>(raw[i]);
     return values;
@@ -216,8 +198,7 @@ void read_fields(const Reader& file, const std::array<Field<Record>, N>& fields,
     case FieldType::float64: v = file.read<double>(f.name, shape); break;
     case FieldType::int8:
       if (f.flags) {
-        FlagSet flags = f.flags();
-        widen(file.read_flags(f.name, shape, Flags{std::move(flags.values), std::move(flags.meanings)}));
+        widen(file.read_flags(f.name, shape, f.flags()));
       } else {
         widen(file.read<std::int8_t>(f.name, shape));
       }

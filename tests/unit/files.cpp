@@ -212,7 +212,11 @@ TEST_CASE("A fixed-point file reads back to the bit", "[files][fixed_points]") {
   map.touchdown_angle = 1.236;
   map.dt = 1e-4;
   FixedPointsReport report{"point", map.model, map.rules, {}, map.dt, {}, "", {}, {}, 1.5};
-  report.gaits = fixed_points_at(map, 812.0);
+  // The three symmetric gaits at 812 J from the bracketing alone: the Newton starts off vy = 0
+  // would cost most of the test (minutes under the sanitizers) and find no other gait here.
+  PointSearch symmetric;
+  symmetric.start_heights = 0;
+  report.gaits = fixed_points_at(map, 812.0, symmetric);
   REQUIRE(report.gaits.size() == 3);
   report.candidates = {{812.0, 1.236, 0.95, {0, 0, 3}, 2}, {812.0, 1.236, 0.97, {0, 0, 5}, -1}};
   write_fixed_points_file(path, report, kProvenance);

@@ -18,7 +18,7 @@
 namespace slipwalk {
 
 /// The layout version this build writes and reads (root attribute `slipwalk_schema`).
-inline constexpr std::int64_t kFixedPointsSchemaVersion = 1;
+inline constexpr std::int64_t kFixedPointsSchemaVersion = 2; // 2: near_bifurcation
 
 /// The RK4 step of the stride map find_fixed_points (and the Python module) take unless told
 /// otherwise [s]: a tenth of the scan's, so that the map's error stays far below Newton's
