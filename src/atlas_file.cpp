@@ -140,7 +140,8 @@ void write_atlas_file(const std::string& path, const AtlasReport& r, const Prove
     }
     file.group("branches");
     file.dimension<std::int32_t>("branches/point", index_values(points.size()), "", "point of a family");
-    file.dimension<std::int32_t>("branches/eig", index_values(2), "", "eigenvalue number, largest modulus first");
+    file.dimension<std::int32_t>("branches/eig", index_values(2), "",
+                                 "eigenvalue number, largest modulus first");
     file.dimension<std::int32_t>("branches/branch", index_values(f.branches.size()), "", "family of gaits");
     const std::vector<std::string> d{"branches/point"};
     file.variable<std::int32_t>("branches/branch_of_point", d, owner, "the family the point belongs to");
@@ -230,7 +231,8 @@ void write_atlas_file(const std::string& path, const AtlasReport& r, const Prove
     file.group("curves");
     file.dimension<std::int32_t>("curves/curve_point", index_values(points.size()), "",
                                  "point of a bifurcation curve");
-    file.dimension<std::int32_t>("curves/eig", index_values(2), "", "eigenvalue number, largest modulus first");
+    file.dimension<std::int32_t>("curves/eig", index_values(2), "",
+                                 "eigenvalue number, largest modulus first");
     file.dimension<std::int32_t>("curves/curve", index_values(c.size()), "",
                                  "bifurcation curve in the region's plane");
     const std::vector<std::string> d{"curves/curve_point"};
