@@ -59,6 +59,15 @@ if(SLIPWALK_BUILD_IO)
 endif()
 if(SLIPWALK_BUILD_APPS)
   find_package(CLI11 2.1 REQUIRED CONFIG)
+  # MPI is optional: where it is found, scan_grid runs one scan over the processes of mpirun.
+  if(NOT DEFINED SLIPWALK_WITH_MPI OR SLIPWALK_WITH_MPI)
+    find_package(MPI QUIET COMPONENTS CXX)
+  endif()
+  option(SLIPWALK_WITH_MPI "Build scan_grid with MPI (mpirun -n N scan_grid)" ${MPI_CXX_FOUND})
+  if(SLIPWALK_WITH_MPI AND NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "SLIPWALK_WITH_MPI needs MPI for C++ (Debian: libopenmpi-dev)")
+  endif()
+  message(STATUS "MPI for scan_grid (SLIPWALK_WITH_MPI): ${SLIPWALK_WITH_MPI}")
 endif()
 
 # The header-only core: the model, RK4, events, walker, stride map, grid and scan driver.

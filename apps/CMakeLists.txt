@@ -12,11 +12,14 @@ foreach(app scan_grid find_fixed_points walk compare_scans gait_atlas)
   target_link_libraries(${app} PRIVATE slipwalk_commands)
   slipwalk_target_flags(${app})
 endforeach()
+target_link_libraries(scan_grid PRIVATE slipwalk_team)
 
 # Not a test: prints how fast the scan, its kernel and the seed pipeline run (README, Performance).
 # With Boost's headers (optional), it also times a straightforward Boost.Odeint loop beside ours.
 add_executable(slipwalk_benchmark slipwalk_benchmark.cpp)
 target_link_libraries(slipwalk_benchmark PRIVATE slipwalk_cli)
+target_compile_definitions(slipwalk_benchmark PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE:scan_grid>")
+add_dependencies(slipwalk_benchmark scan_grid)
 slipwalk_target_flags(slipwalk_benchmark)
 find_package(Boost 1.74 QUIET)
 if(Boost_FOUND)

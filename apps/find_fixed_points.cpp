@@ -27,6 +27,15 @@ FixedPointsReport from_scan(const FindFixedPointsCommand& c, const StopRequest& 
   const ScanSpec& spec = scan.run.spec;
   if (spec.strides < 2)
     throw Error(c.scan_path + ": the seed's criterion needs a scan of at least 2 strides");
+  // Its gaits are reported with one model (fixed_points.h5): a scan over vy0 is fine, one over
+  // a model parameter is not.
+  for (const ScanParameterInfo& p : kScanParameters) {
+    if (p.extra > 0 && spec.grid.extra[p.extra]) {
+      throw Error(
+          c.scan_path + ": " + std::string(p.name) +
+          " is an axis of this scan; find_fixed_points takes scans of one model (scan each value apart)");
+    }
+  }
   FixedPointsReport report{"scan",   spec.model,  spec.rules, c.integrator, c.map_dt,
                            c.newton, c.scan_path, {},         {},           0.0};
   const ScanFixedPoints found =

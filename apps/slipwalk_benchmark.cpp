@@ -74,6 +74,32 @@ std::size_t bytes_of(const ScanResults& r) {
          b(r.energy_error) + b(r.t_end) + b(r.integration_steps) + b(r.steps_survived) + b(r.survival_status);
 }
 
+/// A run of scan_grid: wall time [s], its RK4 steps (from its summary) and peak RSS [MiB].
+struct ScanRunMeasure {
+  double wall = 0.0;
+  double steps = 0.0;
+  double peak_rss_mib = 0.0;
+};
+
+ScanRunMeasure measure_scan_grid(const std::string& command) {
+  ScanRunMeasure m;
+  const auto t0 = std::chrono::steady_clock::now();
+  FILE* p = popen(command.c_str(), "r");
+  if (p == nullptr) return m;
+  char line[512];
+  while (std::fgets(line, sizeof line, p) != nullptr) {
+    const std::string text = line;
+    const std::size_t at = text.find("RK4 steps: ");
+    if (at != std::string::npos) m.steps = std::stod(text.substr(at + 11));
+  }
+  if (pclose(p) != 0) m.steps = 0.0;
+  m.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rusage u{};
+  getrusage(RUSAGE_CHILDREN, &u); // the largest of the children waited for: scan_grid (and its shell)
+  m.peak_rss_mib = u.ru_maxrss / 1024.0;
+  return m;
+}
+
 /// Makes the compiler keep the computation of `v` (which nothing else reads).
 template <class T>
 void keep(const T& v) {
@@ -165,6 +191,10 @@ int main(int argc, char** argv) {
   app.add_option("--repeats", repeats, "runs of each measurement (the median is printed)")
       ->capture_default_str();
   app.add_flag("--million", million, "also a 100 x 100 x 100 grid: memory and time at scale");
+  std::string ten_million;
+  app.add_option("--ten-million", ten_million,
+                 "also scan_grid on 10^7 configurations over (energy, alpha, y0, stiffness), streamed to a "
+                 "file in this folder: its peak RSS and time (minutes)");
   if (const int code = parse_command_line(app, argc, argv); code >= 0) return code;
   if (repeats < 1) {
     std::fprintf(stderr, "slipwalk_benchmark: error: --repeats must be at least 1\n");
@@ -314,6 +344,28 @@ int main(int argc, char** argv) {
         cores, wall, static_cast<long long>(s.integration_steps), wall * cores * 1e9 / s.integration_steps,
         lockstep_all.wall * cores * 1e9 / steps, double(bytes_of(x)) / double(x.size),
         bytes_of(x) / 1048576.0, peak_rss_mib());
+  }
+  if (!ten_million.empty()) {
+    // The app itself, as a user runs it (journal, streamed file), in a process of its own so
+    // that its peak RSS is its own: 40 x 50 x 100 x 50 configurations.
+    const std::string out = ten_million + "/benchmark_1e7.h5";
+    const std::string command = std::string(SLIPWALK_SCAN_GRID) +
+                                " -q --overwrite --energy-count 40 --alpha-count 50 --y0-count 100 "
+                                "--stiffness-min 10000 --stiffness-max 30000 --stiffness-count 50 -o " +
+                                out;
+    const ScanRunMeasure m = measure_scan_grid(command);
+    std::remove(out.c_str());
+    if (m.steps <= 0) {
+      std::printf("\n10^7 configurations: scan_grid failed (%s)\n", command.c_str());
+    } else {
+      const double ns = m.wall * cores * 1e9 / m.steps;
+      const double seed_ns = lockstep_all.wall * cores * 1e9 / steps;
+      std::printf(
+          "\n10^7 configurations (scan_grid, streamed, %d threads): %.1f s wall, %.0f RK4 steps, %.1f ns/RK4 "
+          "step "
+          "per thread (seed scan in memory: %.1f, %+.1f %%); peak RSS %.1f MiB\n",
+          cores, m.wall, m.steps, ns, seed_ns, 100.0 * (ns / seed_ns - 1.0), m.peak_rss_mib);
+    }
   }
   std::printf("\nload average at end %s\n", load_average().c_str());
   return 0;

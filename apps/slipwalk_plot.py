@@ -16,6 +16,12 @@
       gait_atlas --region: the boundary curves of stable walking in its parameter plane, by
       kind, over the stable and unstable gaits of the families followed on its lines (and the
       grid's fixed points where the plane is (alpha, energy))
+  slipwalk_plot.py walking-fraction SCAN.h5 [--x alpha] [--y stiffness] [-o walking_fraction.png]
+      a scan of any axes: the fraction of its starts that walk its strides and survive its
+      survival test, over two of its axes (the others averaged over)
+  slipwalk_plot.py basin SCAN.h5 [-o basin.png]
+      a scan over (y0, vy0) at one energy and angle: the starts on the VLO section that survive
+      the survival test (the basin of attraction of the gait there), and the basin's area
   slipwalk_plot.py atlas-families ATLAS.h5 [-o atlas_families.png]
       gait_atlas families (-o): y* and vy* of each family against its parameter, stable gaits
       and unstable ones apart, bifurcation points marked by kind
@@ -49,6 +55,8 @@ FIGURE_SIZES = {
     "fixed-points": (12.0, 5.5),
     "atlas-region": (9.0, 6.5),
     "atlas-families": (12.0, 5.5),
+    "walking-fraction": (8.0, 6.0),
+    "basin": (8.0, 6.5),
 }
 
 #: The schema version of each file kind this script reads.
@@ -324,6 +332,81 @@ def plot_status(args):
     return fig
 
 
+# --- scans of any axes ----------------------------------------------------------------------
+
+
+class Axes:
+    """A scan's configurations on their axes: status and survival with the names of their
+    dimensions (in the file's order) and each axis' coordinate values."""
+
+    def __init__(self, path):
+        with open_file(path, "scan") as f:
+            status = f["status"]
+            self.dims = [d[0].name.lstrip("/") for d in status.dims]
+            self.coords = {d: read(f, d) for d in self.dims}
+            self.y0 = read(f, "y0")  # (alpha, y0_index[, leg_length])
+            self.y0_absolute = int(f.attrs.get("y0_absolute", 0)) == 1
+            self.walks = (read(f, "status") == 0) & (read(f, "steps_survived") >= int(f.attrs["survival_steps"]))
+            self.survival_steps = int(f.attrs["survival_steps"])
+            self.strides = int(f.attrs["strides"])
+            self.attrs = {k: f.attrs[k] for k in f.attrs}
+
+    def axis(self, name):
+        if name not in self.dims:
+            raise PlotError(f"the scan has no axis {name} (its axes: {', '.join(self.dims)})")
+        return self.dims.index(name)
+
+
+def plot_walking_fraction(args):
+    scan = Axes(args.file)
+    x, y = scan.axis(args.x), scan.axis(args.y)
+    if x == y:
+        raise PlotError("--x and --y name the same axis")
+    others = tuple(i for i in range(len(scan.dims)) if i not in (x, y))
+    fraction = scan.walks.mean(axis=others)  # on (x, y) in the file's order
+    if x > y:
+        fraction = fraction.T
+    fig = figure("walking-fraction")
+    ax = fig.subplots()
+    mesh = ax.pcolormesh(cell_edges(scan.coords[args.x]), cell_edges(scan.coords[args.y]), fraction.T,
+                         cmap="viridis", shading="flat")
+    fig.colorbar(mesh, ax=ax, label="fraction of starts")
+    ax.set_xlabel(axis_label(args.x))
+    ax.set_ylabel(axis_label(args.y))
+    averaged = ", ".join(scan.dims[i] for i in others)
+    ax.set_title(f"starts that walk {scan.strides} strides and survive {scan.survival_steps} touchdowns "
+                 f"({scan.walks.sum()} of {scan.walks.size}),\naveraged over {averaged}", fontsize=10)
+    return fig
+
+
+def plot_basin(args):
+    scan = Axes(args.file)
+    if "vy0" not in scan.dims:
+        raise PlotError(f"{args.file}: has no vy0 axis: a basin is a scan over (y0, vy0)")
+    for name in scan.dims:
+        if name not in ("y0_index", "vy0") and len(scan.coords[name]) != 1:
+            raise PlotError(f"{args.file}: its {name} axis has {len(scan.coords[name])} values: a basin has one "
+                            "energy and angle")
+    if not scan.y0_absolute:
+        raise PlotError(f"{args.file}: its y0 are fractions; scan with --y0-absolute for a basin in heights")
+    basin = scan.walks.reshape(len(scan.coords["y0_index"]), len(scan.coords["vy0"]))
+    heights = scan.y0.reshape(-1)[: basin.shape[0]]
+    vy0 = scan.coords["vy0"]
+    y_edges, v_edges = cell_edges(heights), cell_edges(vy0)
+    cell = (y_edges[1] - y_edges[0]) * (v_edges[1] - v_edges[0])
+    area = basin.sum() * cell
+    fig = figure("basin")
+    ax = fig.subplots()
+    ax.pcolormesh(y_edges, v_edges, basin.T, cmap=ListedColormap(["white", "tab:green"]), shading="flat")
+    ax.set_xlabel("height at the VLO y0 [m]")
+    ax.set_ylabel("vertical velocity at the VLO vy0 [m/s]")
+    energy, alpha = float(scan.coords["energy"][0]), float(scan.coords["alpha"][0])
+    ax.set_title(f"E = {energy:g} J, alpha = {alpha:g} rad: starts that survive {scan.survival_steps} touchdowns\n"
+                 f"basin area {area:.4g} m^2/s ({basin.sum()} of {basin.size} cells of {cell:.3g} m^2/s)", fontsize=10)
+    print(f"basin area {area:.6g} m^2/s: {basin.sum()} of {basin.size} starts")
+    return fig
+
+
 # --- walk -----------------------------------------------------------------------------------
 
 
@@ -566,6 +649,14 @@ def parser():
     s.add_argument("file", help="atlas.h5 from gait_atlas --region")
     s.add_argument("--fixed-points", help="fixed_points.h5 from find_fixed_points (alpha, energy planes)")
     s.set_defaults(plot=plot_atlas_region)
+    s = common("walking-fraction", "fraction of starts that walk and survive, over two axes", "walking_fraction.png")
+    s.add_argument("file", help="scan.h5 from scan_grid, of any axes")
+    s.add_argument("--x", default="alpha", help="the axis across (default alpha)")
+    s.add_argument("--y", default="stiffness", help="the axis up (default stiffness)")
+    s.set_defaults(plot=plot_walking_fraction)
+    s = common("basin", "basin of attraction over (y0, vy0) at one energy and angle", "basin.png")
+    s.add_argument("file", help="scan.h5 from scan_grid over y0 (--y0-absolute) and vy0")
+    s.set_defaults(plot=plot_basin)
     s = common("atlas-families", "families of gaits from gait_atlas -o", "atlas_families.png")
     s.add_argument("file", help="atlas file from gait_atlas (families mode) -o")
     s.set_defaults(plot=plot_atlas_families)

@@ -32,6 +32,7 @@ add_library(slipwalk_io STATIC
   provenance.cpp
   scan_compare.cpp
   scan_file.cpp
+  scan_journal.cpp
   walk_file.cpp)
 add_dependencies(slipwalk_io slipwalk_revision)
 # Its public headers are include/slipwalk/io/ and name no HDF5 type; h5.hpp and
@@ -58,6 +59,14 @@ if(SLIPWALK_BUILD_APPS)
   add_library(slipwalk_cli INTERFACE)
   target_include_directories(slipwalk_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(slipwalk_cli INTERFACE slipwalk_io CLI11::CLI11)
+endif()
+# The processes of one scan (scan_team.hpp): MPI where built, else one process. Only scan_grid
+# links it, so MPI reaches nothing else.
+if(SLIPWALK_BUILD_APPS)
+  add_library(slipwalk_team STATIC scan_team.cpp)
+  target_link_libraries(slipwalk_team PUBLIC slipwalk_io PRIVATE $<$<BOOL:${SLIPWALK_WITH_MPI}>:MPI::MPI_CXX>)
+  target_compile_definitions(slipwalk_team PRIVATE SLIPWALK_WITH_MPI=$<BOOL:${SLIPWALK_WITH_MPI}>)
+  slipwalk_target_flags(slipwalk_team)
 endif()
 add_library(slipwalk_h5 INTERFACE)
 target_include_directories(slipwalk_h5 INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})

@@ -182,6 +182,25 @@ Setter axis(Axis& a, const std::string& source) {
       source);
 }
 
+/// An axis that every grid has (energy, alpha, y0): a table `[name]` of min, max and count, or
+/// a number, its only value.
+Setter seed_axis(Axis& a, const std::string& source) {
+  const Setter as_axis = axis(a, source);
+  return [&a, as_axis, source](const toml::node& n, const std::string& key) {
+    if (n.is_table()) return as_axis(n, key);
+    const double v = as_number(n, key, source);
+    a = {v, v, 1};
+  };
+}
+
+/// An extra axis (kScanParameters' `extra`): a table `[name]` makes the parameter an axis.
+Setter extra_axis(std::optional<Axis>& a, const std::string& source) {
+  return [&a, source](const toml::node& n, const std::string& key) {
+    if (!a) a = Axis{0.0, 0.0, 1};
+    axis(*a, source)(n, key);
+  };
+}
+
 std::string number_text(double v) {
   char buffer[40];
   std::snprintf(buffer, sizeof buffer, "%.17g", v);
@@ -234,11 +253,34 @@ ScanSpec parse_scan_config(std::string_view text, const std::string& source, Sca
                        {"stiffness", number(spec.model.stiffness, source)},
                        {"gravity", number(spec.model.gravity, source)}},
                       source)},
-      {"energy", axis(spec.grid.energy, source)},
-      {"alpha", axis(spec.grid.alpha, source)},
-      {"y0", axis(spec.grid.y0_fraction, source)},
+      {"y0_absolute",
+       [&](const toml::node& n, const std::string& key) {
+         const auto v = n.as_boolean();
+         if (!v) throw Error(where(source, n.source()) + ": " + key + " must be true or false");
+         spec.grid.y0_absolute = v->get();
+       }},
   };
-  apply(document, setters, "", source);
+  std::map<std::string, Setter> all = setters;
+  for (const ScanParameterInfo& p : kScanParameters) {
+    Grid& g = spec.grid;
+    const std::string name(p.name);
+    switch (p.parameter) {
+    case ScanParameter::energy: all[name] = seed_axis(g.energy, source); break;
+    case ScanParameter::alpha: all[name] = seed_axis(g.alpha, source); break;
+    case ScanParameter::y0: all[name] = seed_axis(g.y0_fraction, source); break;
+    case ScanParameter::vy0:
+      // vy0 = v fixes it, a table makes it an axis.
+      all[name] = [&g, source, axis = extra_axis(g.extra[p.extra], source)](const toml::node& n,
+                                                                            const std::string& key) {
+        if (n.is_table()) return axis(n, key);
+        g.vy0 = as_number(n, key, source);
+        g.extra[0].reset();
+      };
+      break;
+    default: all[name] = extra_axis(g.extra[p.extra], source); break; // fixed: [model]
+    }
+  }
+  apply(document, all, "", source);
   return spec;
 }
 
@@ -284,15 +326,25 @@ std::string to_toml(const ScanSpec& s) {
       << "survival_steps = " << s.survival_steps << "\n"
       << "survival_dt = " << number_text(s.survival_dt) << " # [s]\n"
       << "max_stride_time = " << number_text(s.max_stride_time) << " # [s]\n"
-      << "locate_events = " << (s.locate_events ? "true" : "false") << "\n"
-      << "\n[model]\n"
+      << "locate_events = " << (s.locate_events ? "true" : "false") << "\n";
+  // Top-level keys before the first table; the seed's scan has neither, and its text stays.
+  if (s.grid.y0_absolute) out << "y0_absolute = true\n";
+  if (s.grid.vy0 != 0.0 && !s.grid.extra[0]) out << "vy0 = " << number_text(s.grid.vy0) << " # [m/s]\n";
+  // A model parameter that is also an axis below takes the axis' values; [model] keeps its default.
+  out << "\n[model]\n"
       << "mass = " << number_text(s.model.mass) << " # [kg]\n"
       << "leg_length = " << number_text(s.model.leg_length) << " # [m]\n"
       << "stiffness = " << number_text(s.model.stiffness) << " # [N/m]\n"
       << "gravity = " << number_text(s.model.gravity) << " # [m/s^2]\n";
   axis_text("energy", "[J]", s.grid.energy);
   axis_text("alpha", "touchdown angle from the horizontal [rad]", s.grid.alpha);
-  axis_text("y0", "fractions of [l0 sin(alpha), l0]", s.grid.y0_fraction);
+  axis_text("y0", s.grid.y0_absolute ? "heights [m]" : "fractions of [l0 sin(alpha), l0]",
+            s.grid.y0_fraction);
+  for (const ScanParameterInfo& p : kScanParameters) {
+    if (p.extra < 0 || !s.grid.extra[p.extra]) continue;
+    const std::string comment = "an axis [" + std::string(p.units) + "]";
+    axis_text(std::string(p.name).c_str(), comment.c_str(), *s.grid.extra[p.extra]);
+  }
   return out.str();
 }
 

@@ -5,6 +5,7 @@
 
 #include <slipwalk/io/error.hpp>
 #include <slipwalk/io/integrators.hpp>
+#include "dataset_writer.hpp"
 #include "file_header.hpp"
 #include "h5.hpp"
 
@@ -101,6 +102,11 @@ std::string text_attribute(const Variable& v, std::string_view name) {
 
 void write_dataset(const std::string& path, const Dataset& d) {
   h5::Writer file(path);
+  write_into(file, d);
+  file.close();
+}
+
+void write_into(h5::Writer& file, const Dataset& d) {
   write_attributes(file.root(), d.attributes);
   for (const Variable& v : d.dimensions) {
     std::visit(
@@ -128,7 +134,6 @@ void write_dataset(const std::string& path, const Dataset& d) {
                  [](const Attribute& a) { return a.name != "long_name" && a.name != "units"; });
     write_attributes(dataset.get(), others);
   }
-  file.close();
 }
 
 } // namespace slipwalk

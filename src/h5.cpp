@@ -20,8 +20,14 @@ namespace slipwalk::h5 {
 namespace {
 
 // HDF5 prints its error stack to stderr by default; we report one line of our own instead.
+// Nor does it close files at exit: a file on disk whose write failed (a full disk, for the
+// streamed scan file) cannot be closed, and HDF5 1.10's exit handler crashes trying again. Every
+// file is closed by its Id before then, or has failed and is removed.
 struct SilenceHdf5 {
-  SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+  SilenceHdf5() {
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
 };
 const SilenceHdf5 silence_hdf5;
 
@@ -267,7 +273,8 @@ void write_flags(hid_t dataset, const Flags& flags) {
   write_attribute(dataset, "flag_meanings", flags.meanings);
 }
 
-Writer::Writer(std::string path) : image_(new FileImage), path_(std::move(path)) {
+Writer::Writer(std::string path, Storage storage)
+    : image_(storage == Storage::memory ? new FileImage : nullptr), path_(std::move(path)) {
   // Creation order tracked, as netCDF-4 writes its own files: readers then list variables in
   // the order they were written.
   Id fcpl(check(H5Pcreate(H5P_FILE_CREATE), "create file properties"), H5Pclose);
@@ -275,11 +282,13 @@ Writer::Writer(std::string path) : image_(new FileImage), path_(std::move(path))
         "track creation order");
   Id fapl(check(H5Pcreate(H5P_FILE_ACCESS), "create file access properties"), H5Pclose);
   check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST), "set the file format");
-  // In memory (the core driver, no backing store, its memory ours): close() writes it out.
-  check(H5Pset_fapl_core(fapl.get(), 4u << 20, 0), "keep the file in memory");
-  H5FD_file_image_callbacks_t callbacks{image_malloc,     image_memcpy,     image_realloc, image_free,
-                                        image_udata_copy, image_udata_free, image_.get()};
-  check(H5Pset_file_image_callbacks(fapl.get(), &callbacks), "keep the file's memory");
+  if (image_) {
+    // In memory (the core driver, no backing store, its memory ours): close() writes it out.
+    check(H5Pset_fapl_core(fapl.get(), 4u << 20, 0), "keep the file in memory");
+    H5FD_file_image_callbacks_t callbacks{image_malloc,     image_memcpy,     image_realloc, image_free,
+                                          image_udata_copy, image_udata_free, image_.get()};
+    check(H5Pset_file_image_callbacks(fapl.get(), &callbacks), "keep the file's memory");
+  }
   // close() closes the file at once, with any dataset a caller still holds: the image is then
   // complete.
   check(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG), "close the file with its objects");
@@ -384,9 +393,91 @@ void Writer::group(const std::string& name) {
   check(g.get(), "create group " + name + " in " + path_);
 }
 
+template <class T>
+Id Writer::streamed_variable(const std::string& name, const std::vector<std::string>& dims,
+                             const std::string& long_name, const std::string& units) {
+  const std::vector<hsize_t> shape = shape_of(dims);
+  Id space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose);
+  check(space.get(), "create the dataspace of " + name);
+  Id dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "create dataset properties"), H5Pclose);
+  if (std::find(shape.begin(), shape.end(), hsize_t{0}) == shape.end()) {
+    // Whole trailing dimensions while they fit in kStreamChunk, then as many of the next as fit,
+    // ones before: a chunk is a contiguous range of the values.
+    constexpr hsize_t kStreamChunk = 256u << 10;
+    std::vector<hsize_t> chunk(shape.size(), 1);
+    hsize_t bytes = H5Tget_size(native_type<T>());
+    for (std::size_t d = shape.size(); d-- > 0;) {
+      chunk[d] = std::clamp<hsize_t>(kStreamChunk / bytes, 1, shape[d]);
+      bytes *= chunk[d];
+      if (chunk[d] < shape[d]) break;
+    }
+    check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()), "chunk " + name);
+    check(H5Pset_shuffle(dcpl.get()), "shuffle " + name);
+    check(H5Pset_deflate(dcpl.get(), 4), "compress " + name);
+  }
+  // A cache of a few chunks: the one being filled, and its neighbour where a range straddles two.
+  Id dapl(check(H5Pcreate(H5P_DATASET_ACCESS), "create dataset access properties"), H5Pclose);
+  check(H5Pset_chunk_cache(dapl.get(), 521, 4u << 20, 1.0), "size the chunk cache of " + name);
+  Id ds(H5Dcreate2(file_.get(), name.c_str(), native_type<T>(), space.get(), H5P_DEFAULT, dcpl.get(),
+                   dapl.get()),
+        H5Dclose);
+  check(ds.get(), "create " + name + " in " + path_);
+  for (unsigned i = 0; i < dims.size(); ++i) {
+    Id scale(H5Dopen2(file_.get(), dims[i].c_str(), H5P_DEFAULT), H5Dclose);
+    check(H5DSattach_scale(ds.get(), scale.get(), i), "attach " + dims[i] + " to " + name);
+  }
+  write_attribute(ds.get(), "long_name", long_name);
+  if (!units.empty()) write_attribute(ds.get(), "units", units);
+  return ds;
+}
+
+template <class T>
+void Writer::write_range(hid_t dataset, hsize_t first, std::span<const T> values) {
+  if (values.empty()) return;
+  const Id file_space(check(H5Dget_space(dataset), "get a dataspace"), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(file_space.get());
+  std::vector<hsize_t> shape(rank);
+  H5Sget_simple_extent_dims(file_space.get(), shape.data(), nullptr);
+  // The values after one index of dimension d: block[d].
+  std::vector<hsize_t> block(rank, 1);
+  for (int d = rank - 1; d > 0; --d) block[d - 1] = block[d] * shape[d];
+  // The range as at most 2 rank boxes: from `at`, the largest aligned blocks that fit, as many of
+  // them as reach the next boundary of the dimension above or the range's end.
+  const hsize_t end = first + values.size();
+  for (hsize_t at = first; at < end;) {
+    int d = 0;
+    while (d < rank - 1 && (at % block[d] != 0 || at + block[d] > end)) ++d;
+    const hsize_t above = d == 0 ? shape[0] * block[0] : block[d - 1];
+    const hsize_t count = std::min((end - at) / block[d], (above - at % above) / block[d]);
+    std::vector<hsize_t> start(rank), size(rank);
+    hsize_t rest = at;
+    for (int e = 0; e < rank; ++e) {
+      start[e] = rest / block[e];
+      rest %= block[e];
+      size[e] = e < d ? 1 : e == d ? count : shape[e];
+    }
+    const H5S_seloper_t op = at == first ? H5S_SELECT_SET : H5S_SELECT_OR;
+    check(H5Sselect_hyperslab(file_space.get(), op, start.data(), nullptr, size.data(), nullptr),
+          "select a range");
+    at += count * block[d];
+  }
+  const hsize_t n = values.size();
+  const Id memory_space(check(H5Screate_simple(1, &n, nullptr), "create a dataspace"), H5Sclose);
+  check(H5Dwrite(dataset, native_type<T>(), memory_space.get(), file_space.get(), H5P_DEFAULT, values.data()),
+        "write " + path_);
+}
+
 void Writer::close() {
   if (file_.get() < 0) return;
   check(file_.close(), "close " + path_);
+  if (!image_) {
+    // On disk already; synced, so that a file renamed into place survives a crash.
+    const int fd = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
+    const bool synced = fd >= 0 && ::fsync(fd) == 0;
+    if (fd >= 0) ::close(fd);
+    if (!synced) throw Error("cannot sync " + path_ + ": " + std::strerror(errno));
+    return;
+  }
   const std::size_t size = end_of_file(*image_);
   if (size == 0) throw Error("HDF5: could not find the end of " + path_ + " in its image");
   write_file(path_, static_cast<const char*>(image_->memory), size);
@@ -404,6 +495,15 @@ template Id Writer::variable<std::int8_t>(const std::string&, const std::vector<
 template Id Writer::variable<std::int32_t>(const std::string&, const std::vector<std::string>&,
                                            std::span<const std::int32_t>, const std::string&,
                                            const std::string&);
+template Id Writer::streamed_variable<double>(const std::string&, const std::vector<std::string>&,
+                                              const std::string&, const std::string&);
+template Id Writer::streamed_variable<std::int8_t>(const std::string&, const std::vector<std::string>&,
+                                                   const std::string&, const std::string&);
+template Id Writer::streamed_variable<std::int32_t>(const std::string&, const std::vector<std::string>&,
+                                                    const std::string&, const std::string&);
+template void Writer::write_range<double>(hid_t, hsize_t, std::span<const double>);
+template void Writer::write_range<std::int8_t>(hid_t, hsize_t, std::span<const std::int8_t>);
+template void Writer::write_range<std::int32_t>(hid_t, hsize_t, std::span<const std::int32_t>);
 
 Reader::Reader(const std::string& path) : path_(path) {
   struct stat info {};

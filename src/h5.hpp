@@ -109,12 +109,29 @@ struct FileImageDeleter {
   void operator()(FileImage* image) const;
 };
 
+/// Where a Writer builds its file: in memory, written out whole by close(); or on disk as it
+/// goes, for a file too large for memory (the streamed scan file), whose variables are written
+/// a range at a time (streamed_variable, write_range).
+enum class Storage : std::int8_t { memory, disk };
+
 /// A file being written: dimensions first, then variables on them.
 class Writer {
  public:
   /// A file that close() writes to `path`, replacing anything there: callers write to a
   /// temporary name (PendingOutput).
-  explicit Writer(std::string path);
+  explicit Writer(std::string path, Storage storage = Storage::memory);
+
+  /// A variable on `dims` whose values come later, by write_range(): chunked so that each chunk
+  /// is a contiguous range of its row-major values (the chunk cache then completes chunk after
+  /// chunk of values written in order), deflate-compressed.
+  template <class T>
+  Id streamed_variable(const std::string& name, const std::vector<std::string>& dims,
+                       const std::string& long_name, const std::string& units = "");
+
+  /// Writes the row-major values [first, first + values.size()) of `dataset` (a
+  /// streamed_variable).
+  template <class T>
+  void write_range(hid_t dataset, hsize_t first, std::span<const T> values);
 
   /// A dimension with a coordinate variable of the same name (in a group: its last part).
   template <class T>
@@ -147,7 +164,7 @@ class Writer {
   /// The file's memory, which the core driver allocates through us and leaves to us at its
   /// close, complete (H5Fget_file_image of the open file gives a superblock whose checksum
   /// does not match: HDF5 1.10 clears its status flags after checksumming it).
-  std::unique_ptr<FileImage, FileImageDeleter> image_;
+  std::unique_ptr<FileImage, FileImageDeleter> image_; ///< for Storage::memory only
   std::string path_;
   Id file_;
 };

@@ -1,16 +1,18 @@
 #include <slipwalk/io/scan_file.hpp>
 
+#include <algorithm>
+#include <cstring>
 #include <vector>
 
 #include <slipwalk/io/config.hpp>
 #include <slipwalk/io/error.hpp>
+#include <slipwalk/io/scan_journal.hpp>
+#include "dataset_writer.hpp"
 #include "file_header.hpp"
 #include "h5.hpp"
 
 namespace slipwalk {
 namespace {
-
-const std::vector<std::string> kGridDims{"energy", "alpha", "y0_index"};
 
 std::vector<std::string> with(std::vector<std::string> dims, const std::string& last) {
   dims.push_back(last);
@@ -23,20 +25,137 @@ std::vector<double> axis_values(const Axis& a) {
   return v;
 }
 
-std::span<const std::int8_t> as_int8(const std::vector<Status>& s) {
-  return {reinterpret_cast<const std::int8_t*>(s.data()), s.size()};
+/// The dimensions of the configurations' variables: the free axes in kScanParameters' order.
+std::vector<std::string> grid_dims(const Grid& g) {
+  std::vector<std::string> dims;
+  for (const ScanParameterInfo& p : kScanParameters) {
+    if (g.axis(p.parameter) != nullptr) dims.emplace_back(p.dimension);
+  }
+  return dims;
+}
+
+std::vector<hsize_t> grid_shape(const Grid& g) {
+  std::vector<hsize_t> shape;
+  for (const ScanParameterInfo& p : kScanParameters) {
+    if (const Axis* a = g.axis(p.parameter)) shape.push_back(hsize_t(a->count));
+  }
+  return shape;
+}
+
+/// The extra dimension of `f`: "vlo", "step", or none.
+const char* extra_dimension(const ResultField& f) {
+  return f.per == ResultField::Per::vlo ? "vlo" : f.per == ResultField::Per::step ? "step" : nullptr;
+}
+
+std::vector<std::string> field_dims(const ResultField& f, const Grid& g) {
+  const char* extra = extra_dimension(f);
+  return extra ? with(grid_dims(g), extra) : grid_dims(g);
+}
+
+/// `count` values of `f` from slot `first` of `r`, as the Values of a Dataset.
+Values field_values(const ResultField& f, const ScanResults& r, std::int64_t first, std::int64_t count) {
+  const std::int64_t width = f.width(r.strides);
+  const void* data = f.data(const_cast<ScanResults&>(r));
+  const std::size_t offset = std::size_t(first * width);
+  const std::size_t n = std::size_t(count * width);
+  switch (f.type) {
+  case FieldType::float64: return std::span<const double>(static_cast<const double*>(data) + offset, n);
+  case FieldType::int8:
+    return std::span<const std::int8_t>(static_cast<const std::int8_t*>(data) + offset, n);
+  case FieldType::int32: break;
+  }
+  return std::span<const std::int32_t>(static_cast<const std::int32_t*>(data) + offset, n);
+}
+
+void add_field_attributes(const ResultField& f, std::vector<Attribute>& attributes) {
+  attributes.push_back({"coordinates", std::string("y0")});
+  if (f.status) {
+    FlagSet flags = flag_set(kFileStatuses, status_name);
+    attributes.push_back({"flag_values", std::move(flags.values)});
+    attributes.push_back({"flag_meanings", std::move(flags.meanings)});
+  }
 }
 
 } // namespace
 
-Dataset scan_dataset(const ScanRun& run, const ScanResults& r, const Provenance& provenance) {
+std::int64_t ResultField::width(int strides) const {
+  return per == Per::vlo ? strides + 1 : per == Per::step ? strides : 1;
+}
+
+std::size_t ResultField::element_size() const {
+  return type == FieldType::float64 ? sizeof(double) : type == FieldType::int8 ? 1 : sizeof(std::int32_t);
+}
+
+const std::array<ResultField, 11> kResultFields{{
+    {"status", "outcome of the stride run", "", FieldType::int8, ResultField::Per::configuration, true,
+     [](ScanResults& r) -> void* { return r.status.data(); }},
+    {"strides", "VLOs reached after the start", "", FieldType::int8, ResultField::Per::configuration, false,
+     [](ScanResults& r) -> void* { return r.strides_completed.data(); }},
+    {"y_vlo", "height at each VLO", "m", FieldType::float64, ResultField::Per::vlo, false,
+     [](ScanResults& r) -> void* { return r.y_vlo.data(); }},
+    {"vy_vlo", "vertical velocity at each VLO", "m s-1", FieldType::float64, ResultField::Per::vlo, false,
+     [](ScanResults& r) -> void* { return r.vy_vlo.data(); }},
+    {"t_vlo", "time of each VLO", "s", FieldType::float64, ResultField::Per::vlo, false,
+     [](ScanResults& r) -> void* { return r.t_vlo.data(); }},
+    {"step_length", "stance toe at the VLO minus the previous VLO's", "m", FieldType::float64,
+     ResultField::Per::step, false, [](ScanResults& r) -> void* { return r.step_length.data(); }},
+    {"energy_error", "largest |E(t) - E0| / E0 over the stride run", "1", FieldType::float64,
+     ResultField::Per::configuration, false, [](ScanResults& r) -> void* { return r.energy_error.data(); }},
+    {"t_end", "time the stride run ended", "s", FieldType::float64, ResultField::Per::configuration, false,
+     [](ScanResults& r) -> void* { return r.t_end.data(); }},
+    {"integration_steps", "integrator steps of both runs (RK4 or CVODE)", "", FieldType::int32,
+     ResultField::Per::configuration, false,
+     [](ScanResults& r) -> void* { return r.integration_steps.data(); }},
+    {"steps_survived", "touchdowns survived in the survival test (-1: not tested)", "", FieldType::int8,
+     ResultField::Per::configuration, false, [](ScanResults& r) -> void* { return r.steps_survived.data(); }},
+    {"survival_status", "outcome of the survival test", "", FieldType::int8, ResultField::Per::configuration,
+     true, [](ScanResults& r) -> void* { return r.survival_status.data(); }},
+}};
+
+std::size_t record_bytes(int strides) {
+  std::size_t bytes = 0;
+  for (const ResultField& f : kResultFields) bytes += f.element_size() * std::size_t(f.width(strides));
+  return bytes;
+}
+
+void append_result_bytes(const ScanResults& r, std::string& out) {
+  for (const ResultField& f : kResultFields) {
+    const char* data = static_cast<const char*>(f.data(const_cast<ScanResults&>(r)));
+    out.append(data, f.element_size() * std::size_t(f.width(r.strides) * r.size));
+  }
+}
+
+bool set_from_result_bytes(ScanResults& r, const char* bytes, std::size_t size) {
+  if (size != record_bytes(r.strides) * std::size_t(r.size)) return false;
+  for (const ResultField& f : kResultFields) {
+    const std::size_t n = f.element_size() * std::size_t(f.width(r.strides) * r.size);
+    std::memcpy(f.data(r), bytes, n);
+    bytes += n;
+  }
+  // The statuses as the scan file's reader checks them: only values of their enumeration.
+  const auto known = [](Status s) {
+    return std::find(kFileStatuses.begin(), kFileStatuses.end(), s) != kFileStatuses.end();
+  };
+  return std::all_of(r.status.begin(), r.status.end(), known) &&
+         std::all_of(r.survival_status.begin(), r.survival_status.end(), known);
+}
+
+Dataset scan_layout(const ScanRun& run, const Provenance& provenance) {
   const ScanSpec& spec = run.spec;
+  const Grid& grid = spec.grid;
   Dataset d;
   d.add_attributes(header_attributes("scan", kScanSchemaVersion,
                                      "slipwalk scan of the bipedal spring-mass walker", provenance));
   d.add_attributes({{"rules", std::string(rules_name(spec.rules))}});
   d.add_attributes(integrator_attributes(run.integrator));
-  d.add_attributes(model_attributes(spec.model));
+  // The model's parameters that are fixed; those on an axis are its coordinates.
+  for (const Attribute& a : model_attributes(spec.model)) {
+    const auto p = std::find_if(kScanParameters.begin(), kScanParameters.end(),
+                                [&](const ScanParameterInfo& i) { return i.name == a.name; });
+    if (p == kScanParameters.end() || grid.axis(p->parameter) == nullptr) d.add_attributes({a});
+  }
+  if (!grid.extra[0]) d.add_attributes({{"vy0", grid.vy0}});
+  if (grid.y0_absolute) d.add_attributes({{"y0_absolute", std::int64_t{1}}});
   d.add_attributes({{"dt", spec.dt},
                     {"strides", std::int64_t{spec.strides}},
                     {"survival_dt", spec.survival_dt},
@@ -46,57 +165,103 @@ Dataset scan_dataset(const ScanRun& run, const ScanResults& r, const Provenance&
                     {"index_begin", run.begin},
                     {"index_end", run.end},
                     {"threads", std::int64_t{run.threads}},
+                    {"processes", std::int64_t{run.processes}},
                     {"wall_seconds", run.wall_seconds},
                     {"configuration", to_toml(spec)}});
 
-  d.add_dimension("energy", axis_values(spec.grid.energy), "J", "total mechanical energy");
-  d.add_dimension("alpha", axis_values(spec.grid.alpha), "rad", "leg angle at touchdown from the horizontal");
-  d.add_dimension("y0_index", index_values(spec.grid.y0_fraction.count), "", "index of the initial height");
+  for (const ScanParameterInfo& p : kScanParameters) {
+    const Axis* a = grid.axis(p.parameter);
+    if (a == nullptr) continue;
+    if (p.parameter == ScanParameter::y0) {
+      d.add_dimension(std::string(p.dimension), index_values(a->count), std::string(p.units),
+                      std::string(p.long_name));
+    } else {
+      d.add_dimension(std::string(p.dimension), axis_values(*a), std::string(p.units),
+                      std::string(p.long_name));
+    }
+  }
   d.add_dimension("vlo", index_values(spec.strides + 1), "", "VLO number, 0 the start");
   d.add_dimension("step", index_values(spec.strides, 1), "", "stride number");
 
-  d.add_variable("y0_fraction", {"y0_index"}, axis_values(spec.grid.y0_fraction),
-                 "initial height as a fraction of [l0 sin(alpha), l0]", "1");
-  std::vector<double> y0(std::size_t(spec.grid.alpha.count) * spec.grid.y0_fraction.count);
-  for (int j = 0; j < spec.grid.alpha.count; ++j) {
-    for (int k = 0; k < spec.grid.y0_fraction.count; ++k) {
-      y0[j * spec.grid.y0_fraction.count + k] = spec.grid.y0(j, k, spec.model.leg_length);
+  if (!grid.y0_absolute) {
+    d.add_variable("y0_fraction", {"y0_index"}, axis_values(grid.y0_fraction),
+                   "initial height as a fraction of [l0 sin(alpha), l0]", "1");
+  }
+  // y0 on (alpha, y0_index), and on leg_length too where that is an axis.
+  const std::optional<Axis>& l0 = grid.extra[kScanParameters[int(ScanParameter::leg_length)].extra];
+  const int lengths = l0 ? l0->count : 1;
+  std::vector<double> y0(std::size_t(grid.alpha.count) * grid.y0_fraction.count * lengths);
+  std::size_t i = 0;
+  for (int j = 0; j < grid.alpha.count; ++j) {
+    for (int k = 0; k < grid.y0_fraction.count; ++k) {
+      for (int l = 0; l < lengths; ++l) y0[i++] = grid.y0(j, k, l0 ? l0->value(l) : spec.model.leg_length);
     }
   }
-  d.add_variable("y0", {"alpha", "y0_index"}, std::move(y0), "initial height at the start VLO", "m");
-
-  // Every per-configuration variable refers to `r` and has y0 as a coordinate.
-  const auto on_grid = [&](std::string name, std::vector<std::string> dims, Values values,
-                           std::string long_name, std::string units = "") -> Variable& {
-    Variable& v = d.add_variable(std::move(name), std::move(dims), std::move(values), std::move(long_name),
-                                 std::move(units));
-    v.attributes.push_back({"coordinates", std::string("y0")});
-    return v;
-  };
-  const auto status_flags = [](Variable& v) {
-    FlagSet flags = flag_set(kFileStatuses, status_name);
-    v.attributes.push_back({"flag_values", std::move(flags.values)});
-    v.attributes.push_back({"flag_meanings", std::move(flags.meanings)});
-  };
-  status_flags(on_grid("status", kGridDims, as_int8(r.status), "outcome of the stride run"));
-  on_grid("strides", kGridDims, std::span<const std::int8_t>(r.strides_completed),
-          "VLOs reached after the start");
-  on_grid("y_vlo", with(kGridDims, "vlo"), std::span<const double>(r.y_vlo), "height at each VLO", "m");
-  on_grid("vy_vlo", with(kGridDims, "vlo"), std::span<const double>(r.vy_vlo),
-          "vertical velocity at each VLO", "m s-1");
-  on_grid("t_vlo", with(kGridDims, "vlo"), std::span<const double>(r.t_vlo), "time of each VLO", "s");
-  on_grid("step_length", with(kGridDims, "step"), std::span<const double>(r.step_length),
-          "stance toe at the VLO minus the previous VLO's", "m");
-  on_grid("energy_error", kGridDims, std::span<const double>(r.energy_error),
-          "largest |E(t) - E0| / E0 over the stride run", "1");
-  on_grid("t_end", kGridDims, std::span<const double>(r.t_end), "time the stride run ended", "s");
-  on_grid("integration_steps", kGridDims, std::span<const std::int32_t>(r.integration_steps),
-          "integrator steps of both runs (RK4 or CVODE)");
-  on_grid("steps_survived", kGridDims, std::span<const std::int8_t>(r.steps_survived),
-          "touchdowns survived in the survival test (-1: not tested)");
-  status_flags(
-      on_grid("survival_status", kGridDims, as_int8(r.survival_status), "outcome of the survival test"));
+  std::vector<std::string> y0_dims{"alpha", "y0_index"};
+  if (l0) y0_dims.emplace_back("leg_length");
+  d.add_variable("y0", y0_dims, std::move(y0), "initial height at the start VLO", "m");
   return d;
+}
+
+Dataset scan_dataset(const ScanRun& run, const ScanResults& r, const Provenance& provenance) {
+  Dataset d = scan_layout(run, provenance);
+  for (const ResultField& f : kResultFields) {
+    Variable& v = d.add_variable(f.name, field_dims(f, run.spec.grid), field_values(f, r, 0, r.size),
+                                 f.long_name, f.units);
+    add_field_attributes(f, v.attributes);
+  }
+  return d;
+}
+
+struct ScanFileWriter::Streams {
+  h5::Writer file;
+  std::vector<h5::Id> variables; ///< in kResultFields' order
+};
+
+ScanFileWriter::ScanFileWriter(const std::string& path, const ScanRun& run, const Provenance& provenance)
+    : strides_(run.spec.strides) {
+  streams_ = std::make_unique<Streams>(Streams{h5::Writer(path, h5::Storage::disk), {}});
+  write_into(streams_->file, scan_layout(run, provenance));
+  for (const ResultField& f : kResultFields) {
+    std::vector<Attribute> attributes;
+    add_field_attributes(f, attributes);
+    const std::vector<std::string> dims = field_dims(f, run.spec.grid);
+    h5::Id v;
+    switch (f.type) {
+    case FieldType::float64:
+      v = streams_->file.streamed_variable<double>(f.name, dims, f.long_name, f.units);
+      break;
+    case FieldType::int8:
+      v = streams_->file.streamed_variable<std::int8_t>(f.name, dims, f.long_name, f.units);
+      break;
+    case FieldType::int32:
+      v = streams_->file.streamed_variable<std::int32_t>(f.name, dims, f.long_name, f.units);
+      break;
+    }
+    write_attributes(v.get(), attributes);
+    streams_->variables.push_back(std::move(v));
+  }
+}
+
+ScanFileWriter::~ScanFileWriter() = default;
+
+void ScanFileWriter::write(const ScanResults& r) {
+  for (std::size_t i = 0; i < kResultFields.size(); ++i) {
+    const ResultField& f = kResultFields[i];
+    const hsize_t first = hsize_t(r.first * f.width(strides_));
+    std::visit(
+        [&](const auto& values) {
+          using T = typename std::decay_t<decltype(values)>::value_type;
+          streams_->file.write_range(streams_->variables[i].get(), first,
+                                     std::span<const std::remove_const_t<T>>(values.data(), values.size()));
+        },
+        field_values(f, r, 0, r.size));
+  }
+}
+
+void ScanFileWriter::close() {
+  streams_->variables.clear();
+  streams_->file.close();
 }
 
 void write_scan_file(const std::string& path, const ScanRun& run, const ScanResults& r,
@@ -105,6 +270,11 @@ void write_scan_file(const std::string& path, const ScanRun& run, const ScanResu
 }
 
 ScanFile read_scan_file(const std::string& path) {
+  if (is_scan_journal(path)) {
+    throw Error(path +
+                ": a partial scan (an unfinished scan_grid's journal), not a scan file; finish it with "
+                "scan_grid --resume");
+  }
   const h5::Reader file(path);
   if (!file.has_attribute("slipwalk_file") || file.string_attribute("slipwalk_file") != "scan") {
     throw Error(path + ": not a slipwalk scan file (no slipwalk_file = \"scan\" attribute)");
@@ -124,32 +294,31 @@ ScanFile read_scan_file(const std::string& path) {
   run.begin = file.int_attribute("index_begin");
   run.end = file.int_attribute("index_end");
   run.threads = static_cast<int>(file.int_attribute("threads"));
+  // Files from before MPI have no `processes`: one.
+  run.processes = file.has_attribute("processes") ? static_cast<int>(file.int_attribute("processes")) : 1;
   run.wall_seconds = file.double_attribute("wall_seconds");
 
-  const Grid& g = run.spec.grid;
-  const std::vector<hsize_t> grid{hsize_t(g.energy.count), hsize_t(g.alpha.count),
-                                  hsize_t(g.y0_fraction.count)};
-  const auto extended = [&](int last) {
-    std::vector<hsize_t> shape = grid;
-    shape.push_back(hsize_t(last));
-    return shape;
-  };
-  const int strides = run.spec.strides;
+  const std::vector<hsize_t> grid = grid_shape(run.spec.grid);
   ScanResults r(run.spec);
-  const auto statuses = [&](const std::string& name) {
-    return file.read_enum(name, grid, kFileStatuses, status_name);
-  };
-  r.status = statuses("status");
-  r.strides_completed = file.read<std::int8_t>("strides", grid);
-  r.y_vlo = file.read<double>("y_vlo", extended(strides + 1));
-  r.vy_vlo = file.read<double>("vy_vlo", extended(strides + 1));
-  r.t_vlo = file.read<double>("t_vlo", extended(strides + 1));
-  r.step_length = file.read<double>("step_length", extended(strides));
-  r.energy_error = file.read<double>("energy_error", grid);
-  r.t_end = file.read<double>("t_end", grid);
-  r.integration_steps = file.read<std::int32_t>("integration_steps", grid);
-  r.steps_survived = file.read<std::int8_t>("steps_survived", grid);
-  r.survival_status = statuses("survival_status");
+  for (const ResultField& f : kResultFields) {
+    std::vector<hsize_t> shape = grid;
+    if (f.per != ResultField::Per::configuration) shape.push_back(hsize_t(f.width(run.spec.strides)));
+    void* data = f.data(r);
+    const auto copy = [&](const auto& values) {
+      std::copy(values.begin(), values.end(), static_cast<std::decay_t<decltype(values[0])>*>(data));
+    };
+    switch (f.type) {
+    case FieldType::float64: copy(file.read<double>(f.name, shape)); break;
+    case FieldType::int32: copy(file.read<std::int32_t>(f.name, shape)); break;
+    case FieldType::int8:
+      if (f.status) {
+        copy(file.read_flags(f.name, shape, h5::flags_of(kFileStatuses, status_name)));
+      } else {
+        copy(file.read<std::int8_t>(f.name, shape));
+      }
+      break;
+    }
+  }
   return {run, std::move(r), configuration};
 }
 

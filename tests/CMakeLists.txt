@@ -50,6 +50,25 @@ foreach(test app_tests full_disk_tests)
   add_dependencies(${test} scan_grid find_fixed_points walk compare_scans)
 endforeach()
 
+# scan_grid at scale: streaming, resume after SIGKILL and SIGTERM, any parameter as an axis.
+slipwalk_test(scale_tests SOURCES apps/scan_scale_app.cpp)
+target_compile_definitions(scale_tests PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE:scan_grid>"
+                                               SLIPWALK_FIND_FIXED_POINTS="$<TARGET_FILE:find_fixed_points>"
+                                               SLIPWALK_PYTHON="${SLIPWALK_PYTHON}"
+                                               SLIPWALK_CHECK_AXES="${CMAKE_CURRENT_SOURCE_DIR}/apps/check_axes.py")
+target_link_libraries(scale_tests PRIVATE slipwalk_io)
+add_dependencies(scale_tests scan_grid find_fixed_points)
+# scan_grid under mpirun (label mpi): OpenMPI as root needs its consent, in CI's container no
+# shared-memory single copy between processes, and 3 processes oversubscribe 2 cores.
+if(SLIPWALK_WITH_MPI AND MPIEXEC_EXECUTABLE)
+  slipwalk_test(mpi_tests SOURCES apps/scan_mpi_app.cpp PROPERTIES LABELS mpi ENVIRONMENT
+    "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
+  target_compile_definitions(mpi_tests PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE:scan_grid>"
+                                               SLIPWALK_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  target_link_libraries(mpi_tests PRIVATE slipwalk_io)
+  add_dependencies(mpi_tests scan_grid)
+endif()
+
 # The CVODE cross-check, where built.
 if(SLIPWALK_WITH_CVODE)
   slipwalk_test(cvode_tests SOURCES cross/cvode_walker.cpp cross/step_size_study.cpp cross/fixed_points.cpp

@@ -1,14 +1,27 @@
 #pragma once
 /// \file
-/// The scan's grid over (energy, touchdown angle, initial height) and its flat index.
+/// The scan's grid: energy, touchdown angle and initial height, and optionally the start's
+/// vertical speed and any model parameter, each a fixed value or an axis; and its flat index.
 ///
 /// Each axis takes the left ends of `count` equal subdivisions of [min, max], as the seed's two
 /// example gaits pin its grid down (E_i = 800 + i J over [800, 840] with 40 subdivisions). The
 /// initial height is scanned over [l0 sin(alpha), l0], the heights at which a VLO can touch
-/// down, as fractions of that interval: y0 = l0 sin(alpha) + f (l0 - l0 sin(alpha)).
+/// down, as fractions of that interval: y0 = l0 sin(alpha) + f (l0 - l0 sin(alpha)); or, with
+/// `y0_absolute`, as heights [m].
+///
+/// Energy, alpha and y0 are always the first three axes, the seed's (a fixed value is an axis of
+/// one value there, so that every scan file has the seed's dimensions); vy0, stiffness, mass,
+/// leg length and gravity follow, in that order, where they are axes. kScanParameters is the
+/// one description of all eight that the command line, the experiment file and the scan file
+/// read.
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <optional>
+#include <string_view>
+
+#include <slipwalk/model.hpp>
 
 namespace slipwalk {
 
@@ -21,37 +34,138 @@ struct Axis {
   double value(int i) const { return min + i * ((max - min) / count); }
 };
 
+/// The parameters a scan varies, in the order of the scan file's dimensions.
+enum class ScanParameter : std::int8_t { energy, alpha, y0, vy0, stiffness, mass, leg_length, gravity };
+
+/// The axes after (energy, alpha, y0): vy0 and the model's parameters.
+inline constexpr int kExtraAxes = 5;
+
+/// What the command line, the experiment file and the scan file call a scan parameter.
+struct ScanParameterInfo {
+  ScanParameter parameter;
+  std::string_view name;      ///< TOML key and, for a fixed value, the scan file's root attribute
+  std::string_view flag;      ///< command line: --flag VALUE, or --flag-min, --flag-max, --flag-count
+  std::string_view dimension; ///< the scan file's dimension where it is an axis
+  std::string_view units;     ///< UDUNITS
+  std::string_view long_name;
+  int extra; ///< index into Grid::extra, or -1 for the three axes every grid has
+};
+
+inline constexpr std::array<ScanParameterInfo, 8> kScanParameters{{
+    {ScanParameter::energy, "energy", "energy", "energy", "J", "total mechanical energy", -1},
+    {ScanParameter::alpha, "alpha", "alpha", "alpha", "rad", "leg angle at touchdown from the horizontal",
+     -1},
+    {ScanParameter::y0, "y0", "y0", "y0_index", "", "index of the initial height", -1},
+    {ScanParameter::vy0, "vy0", "vy0", "vy0", "m s-1", "vertical velocity at the start VLO", 0},
+    {ScanParameter::stiffness, "stiffness", "stiffness", "stiffness", "N m-1", "leg stiffness", 1},
+    {ScanParameter::mass, "mass", "mass", "mass", "kg", "point mass", 2},
+    {ScanParameter::leg_length, "leg_length", "leg-length", "leg_length", "m", "leg rest length", 3},
+    {ScanParameter::gravity, "gravity", "gravity", "gravity", "m s-2", "gravitational acceleration", 4},
+}};
+
 /// Position of one configuration on the grid.
 struct GridIndex {
-  int energy; ///< i
-  int alpha;  ///< j
-  int y0;     ///< k
+  int energy;                          ///< i
+  int alpha;                           ///< j
+  int y0;                              ///< k
+  std::array<int, kExtraAxes> extra{}; ///< on the extra axes (0 where a parameter is fixed)
 };
+
+/// The largest grid [configurations]: far beyond what any machine runs, and small enough that
+/// a flat index times a record's width stays in 64 bits.
+inline constexpr std::int64_t kMaxGridSize = std::int64_t{1} << 50;
 
 struct Grid {
   Axis energy{800.0, 840.0, 40};                                                     ///< [J]
   Axis alpha{std::numbers::pi / 2 - std::numbers::pi / 5, std::numbers::pi / 2, 30}; ///< [rad]
-  Axis y0_fraction{0.0, 1.0, 25}; ///< of [l0 sin(alpha), l0], dimensionless
+  Axis y0_fraction{0.0, 1.0, 25}; ///< of [l0 sin(alpha), l0], dimensionless; [m] if y0_absolute
+  bool y0_absolute = false;       ///< y0_fraction holds heights [m], not fractions
+  double vy0 = 0.0;               ///< the start's vertical velocity where it is no axis [m/s]
+  /// The axes of vy0, stiffness, mass, leg length and gravity (kScanParameters' `extra`), each
+  /// absent where its parameter is fixed: at `vy0` above, or at the model's value.
+  std::array<std::optional<Axis>, kExtraAxes> extra{};
 
-  std::int64_t size() const { return std::int64_t{energy.count} * alpha.count * y0_fraction.count; }
+  /// The axis of `p`, or nullptr where it is fixed.
+  const Axis* axis(ScanParameter p) const {
+    switch (p) {
+    case ScanParameter::energy: return &energy;
+    case ScanParameter::alpha: return &alpha;
+    case ScanParameter::y0: return &y0_fraction;
+    default: {
+      const auto& a = extra[kScanParameters[static_cast<int>(p)].extra];
+      return a ? &*a : nullptr;
+    }
+    }
+  }
 
-  /// Flat index in C order over (energy, alpha, y0_index), the files' layout.
+  Axis* axis(ScanParameter p) { return const_cast<Axis*>(static_cast<const Grid&>(*this).axis(p)); }
+
+  /// The number of configurations, or nullopt where it exceeds kMaxGridSize (or a count is not
+  /// positive).
+  std::optional<std::int64_t> checked_size() const {
+    std::int64_t n = 1;
+    for (const ScanParameterInfo& p : kScanParameters) {
+      const Axis* a = axis(p.parameter);
+      if (a == nullptr) continue;
+      if (a->count <= 0 || n > kMaxGridSize / a->count) return std::nullopt;
+      n *= a->count;
+    }
+    return n;
+  }
+
+  /// The number of configurations, for a grid that passed validate (see checked_size).
+  std::int64_t size() const { return checked_size().value_or(0); }
+
+  /// Flat index in C order over (energy, alpha, y0_index, then the extra axes in their order),
+  /// the files' layout.
   std::int64_t flat(GridIndex g) const {
-    return (std::int64_t{g.energy} * alpha.count + g.alpha) * y0_fraction.count + g.y0;
+    std::int64_t n = (std::int64_t{g.energy} * alpha.count + g.alpha) * y0_fraction.count + g.y0;
+    for (int e = 0; e < kExtraAxes; ++e) {
+      if (extra[e]) n = n * extra[e]->count + g.extra[e];
+    }
+    return n;
   }
 
   GridIndex unflat(std::int64_t n) const {
-    const int k = static_cast<int>(n % y0_fraction.count);
+    GridIndex g{0, 0, 0, {}};
+    for (int e = kExtraAxes - 1; e >= 0; --e) {
+      if (!extra[e]) continue;
+      g.extra[e] = static_cast<int>(n % extra[e]->count);
+      n /= extra[e]->count;
+    }
+    g.y0 = static_cast<int>(n % y0_fraction.count);
     n /= y0_fraction.count;
-    return {static_cast<int>(n / alpha.count), static_cast<int>(n % alpha.count), k};
+    g.alpha = static_cast<int>(n % alpha.count);
+    g.energy = static_cast<int>(n / alpha.count);
+    return g;
   }
 
   /// Initial height y0 [m] at touchdown angle index j and height index k, for rest length l0 [m].
   /// At fraction 0 it equals l0 sin(alpha) exactly, the touchdown height.
   double y0(int j, int k, double leg_length) const {
+    if (y0_absolute) return y0_fraction.value(k);
     const double touchdown_height = leg_length * std::sin(alpha.value(j));
     return touchdown_height + y0_fraction.value(k) * (leg_length - touchdown_height);
   }
+
+  /// The start's vertical velocity [m/s] at `g`.
+  double vy0_at(const GridIndex& g) const { return extra[0] ? extra[0]->value(g.extra[0]) : vy0; }
+
+  /// `model` with the model parameters that are axes set to their values at `g`.
+  ModelParameters model_at(const GridIndex& g, ModelParameters model) const {
+    const auto set = [&](ScanParameter p, double& value) {
+      const int e = kScanParameters[static_cast<int>(p)].extra;
+      if (extra[e]) value = extra[e]->value(g.extra[e]);
+    };
+    set(ScanParameter::stiffness, model.stiffness);
+    set(ScanParameter::mass, model.mass);
+    set(ScanParameter::leg_length, model.leg_length);
+    set(ScanParameter::gravity, model.gravity);
+    return model;
+  }
+
+  /// Whether any model parameter is an axis.
+  bool varies_model() const { return extra[1] || extra[2] || extra[3] || extra[4]; }
 };
 
 } // namespace slipwalk

@@ -12,6 +12,7 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -44,22 +45,40 @@ struct ScanSpec {
 
 /// A problem with the spec in one line, or an empty string when it is valid.
 inline std::string validate(const ScanSpec& s) {
-  const auto axis = [](const Axis& a, const char* name) -> std::string {
-    if (!std::isfinite(a.min) || !std::isfinite(a.max)) return std::string(name) + " range is not finite";
-    if (a.count <= 0) return std::string(name) + " count must be positive, got " + std::to_string(a.count);
-    if (a.max < a.min) return std::string(name) + " range is inverted (max < min)";
+  const auto axis = [](const Axis& a, std::string_view name) -> std::string {
+    const std::string n(name);
+    if (!std::isfinite(a.min) || !std::isfinite(a.max)) return n + " range is not finite";
+    if (a.count <= 0) return n + " count must be positive, got " + std::to_string(a.count);
+    if (a.max < a.min) return n + " range is inverted (max < min)";
     return {};
   };
   if (std::string problem = validate(s.model); !problem.empty()) return problem;
-  for (const auto& [a, name] : {std::pair{&s.grid.energy, "energy"}, std::pair{&s.grid.alpha, "alpha"},
-                                std::pair{&s.grid.y0_fraction, "y0"}}) {
-    if (std::string problem = axis(*a, name); !problem.empty()) return problem;
+  for (const ScanParameterInfo& p : kScanParameters) {
+    if (const Axis* a = s.grid.axis(p.parameter)) {
+      if (std::string problem = axis(*a, p.name); !problem.empty()) return problem;
+    }
+  }
+  if (!s.grid.checked_size()) {
+    return "the grid has more than " + std::to_string(kMaxGridSize) + " configurations (the counts' product)";
   }
   if (!(s.grid.alpha.min > 0.0) || s.grid.alpha.max > std::numbers::pi / 2) {
     return "alpha must lie in (0, pi/2] rad";
   }
-  if (s.grid.y0_fraction.min < 0.0 || s.grid.y0_fraction.max > 1.0) {
+  if (s.grid.y0_absolute) {
+    if (!(s.grid.y0_fraction.min > 0.0)) return "absolute y0 heights must be positive";
+  } else if (s.grid.y0_fraction.min < 0.0 || s.grid.y0_fraction.max > 1.0) {
     return "y0 fractions must lie in [0, 1] (of the interval [l0 sin(alpha), l0])";
+  }
+  if (!std::isfinite(s.grid.vy0)) return "vy0 must be finite";
+  // The model's parameters at the ends of their axes: validate(ModelParameters) on each.
+  for (const bool last : {false, true}) {
+    ModelParameters m = s.model;
+    GridIndex g{0, 0, 0, {}};
+    for (int e = 0; e < kExtraAxes; ++e) {
+      if (s.grid.extra[e]) g.extra[e] = last ? s.grid.extra[e]->count - 1 : 0;
+    }
+    m = s.grid.model_at(g, m);
+    if (std::string problem = validate(m); !problem.empty()) return problem + " (on an axis of the grid)";
   }
   for (const auto& [dt, name] : {std::pair{s.dt, "dt"}, std::pair{s.survival_dt, "survival dt"}}) {
     if (std::string problem = check_time_step(dt, name); !problem.empty()) return problem;
@@ -70,11 +89,17 @@ inline std::string validate(const ScanSpec& s) {
   return {};
 }
 
-/// Per-configuration results in flat grid order (see Grid::flat); VLO records have
-/// `strides + 1` entries a configuration (index 0 the start), step lengths `strides`.
+/// Per-configuration results of the configurations [first, first + size) in flat grid order
+/// (see Grid::flat): the whole grid, or a chunk of it; VLO records have `strides + 1` entries a
+/// configuration (index 0 the start), step lengths `strides`. Slot i holds configuration
+/// first + i.
 struct ScanResults {
-  explicit ScanResults(const ScanSpec& spec)
-      : size(spec.grid.size()),
+  /// The whole grid.
+  explicit ScanResults(const ScanSpec& spec) : ScanResults(spec, 0, spec.grid.size()) {}
+  /// Configurations [first, first + count).
+  ScanResults(const ScanSpec& spec, std::int64_t first, std::int64_t count)
+      : first(first),
+        size(count),
         strides(spec.strides),
         status(size, Status::not_run),
         strides_completed(size, 0),
@@ -90,6 +115,7 @@ struct ScanResults {
 
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+  std::int64_t first; ///< the flat index of slot 0
   std::int64_t size;
   int strides;
   std::vector<Status> status; ///< of the stride run; ok = completed all strides
@@ -158,14 +184,18 @@ struct Configuration {
 inline Configuration configuration(const ScanSpec& spec, std::int64_t n) {
   const GridIndex g = spec.grid.unflat(n);
   const double alpha = spec.grid.alpha.value(g.alpha);
-  return {spec.grid.energy.value(g.energy),
-          {spec.grid.y0(g.alpha, g.y0, spec.model.leg_length), 0.0},
-          walk_settings(spec, alpha, spec.dt, {spec.strides, 0}),
-          walk_settings(spec, alpha, spec.survival_dt, {0, spec.survival_steps})};
+  Configuration c{spec.grid.energy.value(g.energy),
+                  {0.0, spec.grid.vy0_at(g)},
+                  walk_settings(spec, alpha, spec.dt, {spec.strides, 0}),
+                  walk_settings(spec, alpha, spec.survival_dt, {0, spec.survival_steps})};
+  c.strides.model = c.survival.model = spec.grid.model_at(g, spec.model);
+  c.start.y = spec.grid.y0(g.alpha, g.y0, c.strides.model.leg_length);
+  return c;
 }
 
 /// The recorder of configuration n's stride run; writes the start's VLO slot (index 0).
 inline VloRecorder vlo_recorder(std::int64_t n, VloState start, ScanResults& r) {
+  n -= r.first;
   const std::int64_t vlo = n * (r.strides + 1);
   r.y_vlo[vlo] = start.y;
   r.vy_vlo[vlo] = start.vy;
@@ -179,6 +209,7 @@ inline std::int32_t saturated(std::int64_t steps) {
 
 template <class AnyWalker>
 void record_strides(const AnyWalker& walk, std::int64_t n, ScanResults& r) {
+  n -= r.first;
   r.status[n] = walk.status();
   r.strides_completed[n] = static_cast<std::int8_t>(walk.strides());
   if (r.status[n] != Status::invalid_energy) r.energy_error[n] = walk.max_energy_error();
@@ -188,13 +219,15 @@ void record_strides(const AnyWalker& walk, std::int64_t n, ScanResults& r) {
 
 template <class AnyWalker>
 void record_survival(const AnyWalker& walk, std::int64_t n, ScanResults& r) {
+  n -= r.first;
   r.survival_status[n] = walk.status();
   r.steps_survived[n] = static_cast<std::int8_t>(walk.steps());
   r.integration_steps[n] = saturated(r.integration_steps[n] + walk.integration_steps());
 }
 
+/// Whether configuration `n` (flat index) gets the survival test.
 inline bool tests_survival(const ScanSpec& spec, const ScanResults& r, std::int64_t n) {
-  return r.status[n] == Status::ok && spec.survival_steps > 0;
+  return r.status[n - r.first] == Status::ok && spec.survival_steps > 0;
 }
 
 struct StrideJob {
@@ -274,7 +307,8 @@ void run_configuration(const ScanSpec& spec, std::int64_t n, ScanResults& r, con
   }
 }
 
-/// Runs configurations [begin, end) of `spec` into `r`; returns false if cancelled. `walkers` is
+/// Runs configurations [begin, end) of `spec` into `r`, which must hold them (r.first <= begin,
+/// end <= r.first + r.size); returns false if cancelled. `walkers` is
 /// called from several threads at once. RK4 walkers run in lockstep batches (lockstep.hpp);
 /// others one configuration at a time.
 template <class Walkers = Rk4Walkers>
@@ -312,9 +346,8 @@ struct ScanSummary {
   std::int64_t integration_steps = 0;
 };
 
-inline ScanSummary summarize(const ScanSpec& spec, const ScanResults& r) {
-  ScanSummary s;
-  s.survival.assign(spec.survival_steps + 1, 0);
+/// Adds the results `r` (the whole grid or a chunk of it) to `s`, which summarize() began.
+inline void add_to_summary(ScanSummary& s, const ScanResults& r) {
   for (std::int64_t n = 0; n < r.size; ++n) {
     if (r.status[n] == Status::not_run) {
       ++s.per_status[0];
@@ -330,6 +363,13 @@ inline ScanSummary summarize(const ScanSpec& spec, const ScanResults& r) {
     s.max_energy_error_completed = std::max(s.max_energy_error_completed, r.energy_error[n]);
     if (r.steps_survived[n] >= 0) ++s.survival[r.steps_survived[n]];
   }
+}
+
+/// The summary of `r`, or with `r` empty, of no results yet (see add_to_summary).
+inline ScanSummary summarize(const ScanSpec& spec, const ScanResults& r) {
+  ScanSummary s;
+  s.survival.assign(spec.survival_steps + 1, 0);
+  add_to_summary(s, r);
   return s;
 }
 

@@ -70,9 +70,27 @@ TEST_CASE("Every writer on a full disk fails in one line, keeps its stdout and l
     INFO(w.command << w.output << " -> exit " << r.exit_code << ", stderr: " << r.err);
     CHECK(r.exit_code == 1);
     CHECK(lines(r.err) == 1);
-    CHECK(r.err.rfind(w.program + ": error: cannot write " + w.output + ".partial-", 0) == 0);
+    CHECK(r.err.rfind(w.program + ": error: cannot write " + w.output + ".partial", 0) == 0);
     CHECK(r.err.find("No space left on device") != std::string::npos);
     CHECK(r.out.find(w.printed) != std::string::npos);
-    CHECK(disk.entries() == 1); // the filler only
+    // The filler, and scan_grid's journal (whatever of it fitted: --resume goes on from there).
+    CHECK(disk.entries() == (w.program == "scan_grid" ? 2 : 1));
+    if (w.program == "scan_grid") std::filesystem::remove(w.output + ".partial");
   }
+}
+
+TEST_CASE("scan_grid on a disk that holds its journal but not its file keeps the journal",
+          "[app][full-disk]") {
+  const ScratchDir dir;
+  const FullDisk disk(dir / "disk");
+  // The filler leaves a few KiB; the journal of 16 configurations is 2 KiB, the file more.
+  const std::string out = disk / "scan.h5";
+  const Run r =
+      run(std::string(SLIPWALK_SCAN_GRID) + " --energy-count 2 --alpha-count 4 --y0-count 2 -q -o " + out);
+  INFO("exit " << r.exit_code << ", stderr: " << r.err);
+  CHECK(r.exit_code == 1);
+  CHECK(lines(r.err) == 1);
+  CHECK(r.err.rfind("scan_grid: error: ", 0) == 0);
+  CHECK(!std::filesystem::exists(out));
+  CHECK(disk.entries() == 2); // the filler and the whole journal: --resume writes the file later
 }

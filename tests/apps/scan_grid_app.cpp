@@ -4,6 +4,7 @@
 
 #include <csignal>
 #include <thread>
+#include <vector>
 
 #include <slipwalk/io/scan_file.hpp>
 #include "process.hpp"
@@ -105,7 +106,7 @@ TEST_CASE("scan_grid refuses bad input in one line and touches no file", "[app][
   }
 }
 
-TEST_CASE("An interrupted scan_grid leaves no output file", "[app][scan_grid][signal]") {
+TEST_CASE("An interrupted scan_grid leaves no output file, only its journal", "[app][scan_grid][signal]") {
   const ScratchDir dir;
   const std::string out = (dir / "big.h5").string();
   const pid_t pid = fork();
@@ -122,5 +123,8 @@ TEST_CASE("An interrupted scan_grid leaves no output file", "[app][scan_grid][si
   waitpid(pid, &status, 0);
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 130);
-  CHECK(std::filesystem::is_empty(dir.path()));
+  // The partial scan that --resume continues (scale_tests), and nothing else.
+  std::vector<std::string> left;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) left.push_back(e.path().filename());
+  CHECK(left == std::vector<std::string>{"big.h5.partial"});
 }

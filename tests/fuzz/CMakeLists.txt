@@ -37,3 +37,6 @@ foreach(kind scan walk fixed_points)
   target_compile_definitions(fuzz_${kind}_file PRIVATE READER_HEADER=<slipwalk/io/${kind}_file.hpp>
                              READ=read_${kind}_file)
 endforeach()
+
+# The journal of a scan (<output>.partial), as --resume opens it.
+slipwalk_fuzz_target(scan_journal fuzz_scan_journal.cpp slipwalk_io)

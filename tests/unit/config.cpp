@@ -57,3 +57,29 @@ TEST_CASE("Configuration errors name the problem and its line", "[config]") {
   const std::string malformed = error_of("dt = 1e-3\n[model\nmass = 80\n");
   CHECK(malformed.rfind("test.toml:2: malformed TOML", 0) == 0);
 }
+
+TEST_CASE("Any scan parameter is fixed or an axis in the experiment file, and reads back", "[config]") {
+  const ScanSpec s = parse_scan_config(
+      "energy = 839\ny0_absolute = true\n[vy0]\nmin = -0.5\nmax = 0.5\ncount = 40\n"
+      "[stiffness]\nmin = 1e4\nmax = 3e4\ncount = 5\n[y0]\nmin = 0.9\nmax = 1.0\n",
+      "t");
+  CHECK(s.grid.energy.min == 839.0);
+  CHECK(s.grid.energy.max == 839.0);
+  CHECK(s.grid.energy.count == 1);
+  CHECK(s.grid.y0_absolute);
+  REQUIRE(s.grid.extra[0]);
+  CHECK(s.grid.extra[0]->count == 40);
+  CHECK(s.grid.extra[0]->min == -0.5);
+  REQUIRE(s.grid.extra[1]);
+  CHECK(s.grid.extra[1]->max == 3e4);
+  CHECK(!s.grid.extra[2]);
+  CHECK(s.grid.size() == 1 * 30 * 25 * 40 * 5);
+  const ScanSpec back = parse_scan_config(to_toml(s), "t");
+  CHECK(to_toml(back) == to_toml(s));
+  CHECK(back.grid.extra[0]->max == 0.5);
+  CHECK(back.grid.y0_absolute);
+  // A fixed vy0 is a number; the seed's text has none.
+  CHECK(parse_scan_config("vy0 = 0.125\n", "t").grid.vy0 == 0.125);
+  CHECK(to_toml(ScanSpec{}).find("vy0") == std::string::npos);
+  CHECK(error_of("[mass]\nmin = 1\nmax = 2\ncont = 3\n") == "test.toml:4: unknown key mass.cont");
+}

@@ -2,7 +2,9 @@
 /// \file
 /// The scan file (`scan.h5`): grid, per-configuration results and provenance in one HDF5 file
 /// that h5py and xarray (netCDF-4) read with named dimensions. See README.md for its layout.
+#include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include <slipwalk/scan.hpp>
@@ -23,8 +25,42 @@ struct ScanRun {
   std::int64_t begin = 0; ///< the index range computed, [begin, end)
   std::int64_t end = 0;
   double wall_seconds = 0.0;
-  int threads = 1;
+  int threads = 1;   ///< OpenMP threads of each process
+  int processes = 1; ///< MPI processes
 };
+
+/// One per-configuration variable of the scan file and of a scan's journal: its name and
+/// attributes, its type, its extra dimension, and its array in ScanResults. The writers, the
+/// journal and the reader all read kResultFields.
+struct ResultField {
+  enum class Per : std::int8_t { configuration, vlo, step };
+  const char* name;
+  const char* long_name;
+  const char* units; ///< "" for a count or an enumeration
+  FieldType type;
+  Per per;                       ///< one a configuration, one a VLO (strides + 1), or one a step (strides)
+  bool status;                   ///< an enumeration of Status, with CF flags
+  void* (*data)(ScanResults& r); ///< the array's first element
+
+  std::int64_t width(int strides) const; ///< values a configuration
+  std::size_t element_size() const;      ///< [bytes]
+};
+
+extern const std::array<ResultField, 11> kResultFields;
+
+/// The bytes of one configuration's results over kResultFields.
+std::size_t record_bytes(int strides);
+
+/// Appends the arrays of `r` to `out` in kResultFields' order (a journal's record, an MPI message).
+void append_result_bytes(const ScanResults& r, std::string& out);
+
+/// Sets the arrays of `r` from what append_result_bytes wrote; false if `size` is not theirs or
+/// a status is outside its enumeration.
+bool set_from_result_bytes(ScanResults& r, const char* bytes, std::size_t size);
+
+/// The scan file without its per-configuration variables: the root attributes, the grid's
+/// dimensions (the axes in kScanParameters' order, then vlo and step), y0_fraction and y0.
+Dataset scan_layout(const ScanRun& run, const Provenance& provenance);
 
 /// The scan file's whole content: the root attributes (the header with `provenance`, the
 /// settings, the configuration text), the grid's dimensions and the variables. The
@@ -34,6 +70,28 @@ Dataset scan_dataset(const ScanRun& run, const ScanResults& results, const Prove
 /// Writes scan_dataset(run, results, provenance) to `path` (a temporary name: see PendingOutput).
 void write_scan_file(const std::string& path, const ScanRun& run, const ScanResults& results,
                      const Provenance& provenance);
+
+/// A scan file written on disk as its results come, chunk by chunk in any order: memory
+/// independent of the grid's size. Throws Error on a write failure (the file is then
+/// incomplete: the caller removes it).
+class ScanFileWriter {
+ public:
+  /// Creates `path` (a temporary name: see PendingOutput) with scan_layout(run, provenance).
+  ScanFileWriter(const std::string& path, const ScanRun& run, const Provenance& provenance);
+  ~ScanFileWriter();
+  ScanFileWriter(const ScanFileWriter&) = delete;
+  ScanFileWriter& operator=(const ScanFileWriter&) = delete;
+
+  /// Writes the configurations of `r` (its slots are configurations r.first ...).
+  void write(const ScanResults& r);
+  /// Completes the file and syncs it to disk.
+  void close();
+
+ private:
+  struct Streams;
+  int strides_;
+  std::unique_ptr<Streams> streams_;
+};
 
 /// A scan file read back.
 struct ScanFile {

@@ -1,0 +1,257 @@
+#include <slipwalk/io/scan_journal.hpp>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <sstream>
+
+#include <slipwalk/version.hpp>
+
+#include <slipwalk/io/config.hpp>
+#include <slipwalk/io/error.hpp>
+#include <slipwalk/io/scan_file.hpp>
+#include "slipwalk_revision.hpp"
+
+namespace slipwalk {
+namespace {
+
+constexpr char kMagic[] = "SLIPWALK PARTIAL SCAN\n";
+constexpr std::size_t kMagicSize = sizeof kMagic - 1;
+constexpr char kRecordTag[8] = {'S', 'W', 'C', 'H', 'U', 'N', 'K', '1'};
+/// The longest identity read back: a configuration is at most 1 MiB (config.cpp).
+constexpr std::uint64_t kMaxIdentity = 2u << 20;
+constexpr std::int64_t kSyncNs = 1'000'000'000;
+
+std::uint64_t fnv1a(const void* data, std::size_t size, std::uint64_t h = 14695981039346656037ull) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < size; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
+
+std::int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+void put(std::string& out, std::uint64_t v) { out.append(reinterpret_cast<const char*>(&v), sizeof v); }
+
+/// Reads exactly `size` bytes at `offset`; false at the end of the file (or short of it).
+bool read_at(int fd, std::uint64_t offset, void* data, std::size_t size) {
+  auto* p = static_cast<char*>(data);
+  while (size > 0) {
+    const ssize_t n = ::pread(fd, p, size, static_cast<off_t>(offset));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    p += n;
+    size -= std::size_t(n);
+    offset += std::uint64_t(n);
+  }
+  return true;
+}
+
+void write_all(int fd, const std::string& bytes, const std::string& path) {
+  const char* p = bytes.data();
+  std::size_t size = bytes.size();
+  while (size > 0) {
+    const ssize_t n = ::write(fd, p, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw Error("cannot write " + path + ": " + std::strerror(errno));
+    p += n;
+    size -= std::size_t(n);
+  }
+}
+
+/// The first line where `a` and `b` differ, as "`x` (here `y`)".
+std::string first_difference(const std::string& journal, const std::string& here) {
+  std::istringstream a(journal);
+  std::istringstream b(here);
+  std::string x;
+  std::string y;
+  while (true) {
+    const bool more_a = static_cast<bool>(std::getline(a, x));
+    const bool more_b = static_cast<bool>(std::getline(b, y));
+    if (!more_a && !more_b) return "?";
+    if (!more_a) x = "(nothing)";
+    if (!more_b) y = "(nothing)";
+    if (x != y || !more_a || !more_b) return quote(x, 80) + " where this run has " + quote(y, 80);
+  }
+}
+
+} // namespace
+
+std::int64_t default_chunk_size(std::int64_t size) {
+  const std::int64_t fit = (size + kMaxChunks - 1) / kMaxChunks;
+  return std::max<std::int64_t>(fit, std::clamp<std::int64_t>(size / 64, 256, 16384));
+}
+
+std::string check_chunk_size(std::int64_t chunk_size, std::int64_t size) {
+  if (chunk_size < 1 || chunk_size > (std::int64_t{1} << 24)) {
+    return "chunk size must be between 1 and " + std::to_string(std::int64_t{1} << 24) + ", got " +
+           std::to_string(chunk_size);
+  }
+  if ((size + chunk_size - 1) / chunk_size > kMaxChunks) {
+    return "chunk size " + std::to_string(chunk_size) + " makes more than " + std::to_string(kMaxChunks) +
+           " chunks of this grid; choose a larger one";
+  }
+  return {};
+}
+
+std::string scan_identity(const ScanSpec& spec, const Integrator& integrator, std::int64_t chunk_size) {
+  std::ostringstream out;
+  out << "version " << SLIPWALK_VERSION_STRING << "\n"
+      << "git_revision " << kSlipwalkGitRevision << "\n"
+      << "integrator " << describe(integrator, spec.dt) << "\n"
+      << "chunk_size " << chunk_size << "\n"
+      << to_toml(spec);
+  return out.str();
+}
+
+bool is_scan_journal(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return false;
+  struct stat info {};
+  char head[kMagicSize];
+  const bool journal = ::fstat(fd, &info) == 0 && S_ISREG(info.st_mode) && read_at(fd, 0, head, kMagicSize) &&
+                       std::memcmp(head, kMagic, kMagicSize) == 0;
+  ::close(fd);
+  return journal;
+}
+
+ScanJournal::ScanJournal(std::string path, int fd, const ScanSpec& spec, std::int64_t chunk_size)
+    : path_(std::move(path)),
+      fd_(fd),
+      strides_(spec.strides),
+      chunking_{spec.grid.size(), chunk_size},
+      offsets_(std::size_t(chunking_.count()), -1),
+      last_sync_ns_(now_ns()) {}
+
+ScanJournal::ScanJournal(ScanJournal&& o) noexcept
+    : path_(std::move(o.path_)),
+      fd_(o.fd_),
+      strides_(o.strides_),
+      chunking_(o.chunking_),
+      offsets_(std::move(o.offsets_)),
+      chunks_done_(o.chunks_done_),
+      configurations_done_(o.configurations_done_),
+      last_sync_ns_(o.last_sync_ns_) {
+  o.fd_ = -1;
+}
+
+ScanJournal::~ScanJournal() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+ScanJournal ScanJournal::create(const std::string& path, const std::string& identity, const ScanSpec& spec,
+                                std::int64_t chunk_size) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0666);
+  if (fd < 0) throw Error("cannot create " + path + ": " + std::strerror(errno));
+  ScanJournal j(path, fd, spec, chunk_size);
+  std::string header(kMagic, kMagicSize);
+  put(header, identity.size());
+  header += identity;
+  put(header, fnv1a(identity.data(), identity.size()));
+  write_all(fd, header, path);
+  j.sync();
+  return j;
+}
+
+ScanJournal ScanJournal::open(const std::string& path, const std::string& identity, const ScanSpec& spec,
+                              std::int64_t chunk_size) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_NONBLOCK | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) throw Error("cannot open " + path + ": " + std::strerror(errno));
+  ScanJournal j(path, fd, spec, chunk_size);
+  struct stat info {};
+  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) throw Error(path + " is not a regular file");
+  char head[kMagicSize];
+  std::uint64_t length = 0;
+  if (!read_at(fd, 0, head, kMagicSize) || std::memcmp(head, kMagic, kMagicSize) != 0 ||
+      !read_at(fd, kMagicSize, &length, sizeof length)) {
+    throw Error(path + " is not a slipwalk partial scan");
+  }
+  if (length > kMaxIdentity) throw Error(path + ": its header is damaged (too long)");
+  std::string stored(length, '\0');
+  std::uint64_t checksum = 0;
+  if (!read_at(fd, kMagicSize + 8, stored.data(), length) ||
+      !read_at(fd, kMagicSize + 8 + length, &checksum, 8) ||
+      checksum != fnv1a(stored.data(), stored.size())) {
+    throw Error(path + ": its header is damaged (truncated or failing its checksum)");
+  }
+  if (stored != identity) {
+    throw Error(path + " is a partial scan of another grid, configuration or version: its " +
+                first_difference(stored, identity) + "; remove it or run with --overwrite");
+  }
+  j.scan_records(kMagicSize + 8 + length + 8);
+  return j;
+}
+
+void ScanJournal::scan_records(std::uint64_t at) {
+  const std::size_t per = record_bytes(strides_);
+  for (;;) {
+    char tag[8];
+    std::uint64_t chunk = 0;
+    std::uint64_t bytes = 0;
+    if (!read_at(fd_, at, tag, 8) || std::memcmp(tag, kRecordTag, 8) != 0 ||
+        !read_at(fd_, at + 8, &chunk, 8) || !read_at(fd_, at + 16, &bytes, 8) ||
+        chunk >= std::uint64_t(chunking_.count()) ||
+        bytes !=
+            per * std::uint64_t(chunking_.end(std::int64_t(chunk)) - chunking_.begin(std::int64_t(chunk)))) {
+      break;
+    }
+    std::vector<char> payload(bytes);
+    std::uint64_t checksum = 0;
+    if (!read_at(fd_, at + 24, payload.data(), bytes) || !read_at(fd_, at + 24 + bytes, &checksum, 8) ||
+        checksum != fnv1a(payload.data(), bytes, fnv1a(&chunk, 8))) {
+      break;
+    }
+    if (offsets_[chunk] < 0) {
+      offsets_[chunk] = std::int64_t(at + 24);
+      ++chunks_done_;
+      configurations_done_ += chunking_.end(std::int64_t(chunk)) - chunking_.begin(std::int64_t(chunk));
+    }
+    at += 24 + bytes + 8;
+  }
+  // What follows the last whole record is a write cut short: appends go on from there.
+  if (::ftruncate(fd_, static_cast<off_t>(at)) != 0 || ::lseek(fd_, static_cast<off_t>(at), SEEK_SET) < 0) {
+    throw Error("cannot truncate " + path_ + ": " + std::strerror(errno));
+  }
+}
+
+void ScanJournal::append(std::int64_t chunk, const ScanResults& r) {
+  const std::uint64_t index = std::uint64_t(chunk);
+  std::string record(kRecordTag, 8);
+  put(record, index);
+  const std::size_t bytes = record_bytes(strides_) * std::size_t(r.size);
+  put(record, bytes);
+  const std::size_t payload_at = record.size();
+  append_result_bytes(r, record);
+  put(record, fnv1a(record.data() + payload_at, bytes, fnv1a(&index, 8)));
+  const off_t at = ::lseek(fd_, 0, SEEK_END);
+  write_all(fd_, record, path_);
+  offsets_[chunk] = std::int64_t(at) + std::int64_t(payload_at);
+  ++chunks_done_;
+  configurations_done_ += r.size;
+  if (now_ns() - last_sync_ns_ > kSyncNs) sync();
+}
+
+void ScanJournal::sync() {
+  if (::fsync(fd_) != 0) throw Error("cannot sync " + path_ + ": " + std::strerror(errno));
+  last_sync_ns_ = now_ns();
+}
+
+void ScanJournal::read(std::int64_t chunk, ScanResults& r) const {
+  std::vector<char> payload(record_bytes(strides_) * std::size_t(r.size));
+  if (!read_at(fd_, std::uint64_t(offsets_[chunk]), payload.data(), payload.size())) {
+    throw Error("cannot read " + path_ + " (changed meanwhile?)");
+  }
+  if (!set_from_result_bytes(r, payload.data(), payload.size())) {
+    throw Error(path_ + ": chunk " + std::to_string(chunk) + " holds a status outside its enumeration");
+  }
+}
+
+} // namespace slipwalk
