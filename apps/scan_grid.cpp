@@ -159,15 +159,24 @@ int lead_scan(ScanTeam& team, ScanRun& run, ScanJournal& journal, const std::str
   const auto start = std::chrono::steady_clock::now();
   bool complete = true;
   std::int64_t done_here = 0; // of the chunk this process computes
+  // Called inside run_scan's OpenMP region, which no exception may leave: a failure (of the
+  // journal's write, say) cancels the chunk and is thrown after it.
+  std::optional<Error> failure;
   const auto poll = [&](std::int64_t done) {
     done_here = done;
-    team.serve(hand_out, received);
+    try {
+      team.serve(hand_out, received);
+    } catch (const Error& e) {
+      failure = e;
+      return false;
+    }
     return progress(journal.configurations_done() + done_here);
   };
   for (std::int64_t c = next(); c >= 0 && complete; c = next()) {
     ScanResults r(spec, chunks.begin(c), chunks.end(c) - chunks.begin(c));
     complete = run_scan(run.integrator, spec, chunks.begin(c), chunks.end(c), r, {run.threads, poll});
     done_here = 0;
+    if (failure) throw *failure;
     if (complete) journal.append(c, r);
   }
   // The workers' last chunks.

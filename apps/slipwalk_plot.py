@@ -19,7 +19,7 @@
   slipwalk_plot.py walking-fraction SCAN.h5 [--x alpha] [--y stiffness] [-o walking_fraction.png]
       a scan of any axes: the fraction of its starts that walk its strides and survive its
       survival test, over two of its axes (the others averaged over)
-  slipwalk_plot.py basin SCAN.h5 [-o basin.png]
+  slipwalk_plot.py basin SCAN.h5 [--fixed-points FIXED_POINTS.h5] [-o basin.png]
       a scan over (y0, vy0) at one energy and angle: the starts on the VLO section that survive
       the survival test (the basin of attraction of the gait there), and the basin's area
   slipwalk_plot.py atlas-families ATLAS.h5 [-o atlas_families.png]
@@ -151,6 +151,7 @@ class FixedPoints:
             self.energy = read(f, "energy")
             self.alpha = read(f, "alpha")
             self.y = read(f, "y")
+            self.vy = read(f, "vy")
             self.stable = read(f, "stable").astype(bool)
             self.max_modulus = read(f, "max_modulus")
             self.eig_re = read(f, "eig_re").reshape(-1, 2)
@@ -403,6 +404,14 @@ def plot_basin(args):
     energy, alpha = float(scan.coords["energy"][0]), float(scan.coords["alpha"][0])
     ax.set_title(f"E = {energy:g} J, alpha = {alpha:g} rad: starts that survive {scan.survival_steps} touchdowns\n"
                  f"basin area {area:.4g} m^2/s ({basin.sum()} of {basin.size} cells of {cell:.3g} m^2/s)", fontsize=10)
+    if args.fixed_points:
+        fp = FixedPoints(args.fixed_points)
+        here = (abs(fp.energy - energy) < 1e-9) & (abs(fp.alpha - alpha) < 1e-9)
+        for on, style, said in ((here & fp.stable, STABLE_STYLE, "stable"), (here & ~fp.stable, UNSTABLE_STYLE, "unstable")):
+            if on.any():
+                ax.scatter(fp.y[on], fp.vy[on], **style, label=f"{said} gait (fixed point)")
+        if here.any():
+            ax.legend(loc="best", fontsize=8)
     print(f"basin area {area:.6g} m^2/s: {basin.sum()} of {basin.size} starts")
     return fig
 
@@ -656,6 +665,7 @@ def parser():
     s.set_defaults(plot=plot_walking_fraction)
     s = common("basin", "basin of attraction over (y0, vy0) at one energy and angle", "basin.png")
     s.add_argument("file", help="scan.h5 from scan_grid over y0 (--y0-absolute) and vy0")
+    s.add_argument("--fixed-points", help="fixed_points.h5 from find_fixed_points at the scan's energy and angle")
     s.set_defaults(plot=plot_basin)
     s = common("atlas-families", "families of gaits from gait_atlas -o", "atlas_families.png")
     s.add_argument("file", help="atlas file from gait_atlas (families mode) -o")

@@ -58,11 +58,10 @@ target_compile_definitions(scale_tests PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE
                                                SLIPWALK_CHECK_AXES="${CMAKE_CURRENT_SOURCE_DIR}/apps/check_axes.py")
 target_link_libraries(scale_tests PRIVATE slipwalk_io)
 add_dependencies(scale_tests scan_grid find_fixed_points)
-# scan_grid under mpirun (label mpi): OpenMPI as root needs its consent, in CI's container no
-# shared-memory single copy between processes, and 3 processes oversubscribe 2 cores.
+# scan_grid under mpirun (label mpi; the options OpenMPI needs as root, in a container and on 2
+# cores are on the tests' own command lines, scan_mpi_app.cpp).
 if(SLIPWALK_WITH_MPI AND MPIEXEC_EXECUTABLE)
-  slipwalk_test(mpi_tests SOURCES apps/scan_mpi_app.cpp PROPERTIES LABELS mpi ENVIRONMENT
-    "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
+  slipwalk_test(mpi_tests SOURCES apps/scan_mpi_app.cpp PROPERTIES LABELS mpi)
   target_compile_definitions(mpi_tests PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE:scan_grid>"
                                                SLIPWALK_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   target_link_libraries(mpi_tests PRIVATE slipwalk_io)
@@ -80,7 +79,7 @@ endif()
 
 # The plotting script, run headless by Python's unittest on files the apps make; a ctest test
 # per test class of tests/plots/test_plots.py.
-foreach(group ScanPlots StatusPlots WalkPlots FixedPointPlots AtlasPlots BadInput)
+foreach(group ScanPlots StatusPlots WalkPlots FixedPointPlots AtlasPlots AxesPlots BadInput)
   add_test(NAME "plots: ${group}" COMMAND ${SLIPWALK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plots/test_plots.py -v ${group})
   set_tests_properties("plots: ${group}" PROPERTIES ENVIRONMENT
     "SLIPWALK_SCAN_GRID=$<TARGET_FILE:scan_grid>;SLIPWALK_FIND_FIXED_POINTS=$<TARGET_FILE:find_fixed_points>;SLIPWALK_WALK=$<TARGET_FILE:walk>;SLIPWALK_GAIT_ATLAS=$<TARGET_FILE:gait_atlas>;SLIPWALK_PLOT=${PROJECT_SOURCE_DIR}/apps/slipwalk_plot.py;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/matplotlib")

@@ -17,7 +17,12 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::string kScanGrid = SLIPWALK_SCAN_GRID;
-const std::string kMpirun = std::string(SLIPWALK_MPIEXEC) + " --oversubscribe";
+// As CI runs: as root (which OpenMPI refuses unless told), in a container without cross-memory
+// attach between processes (its shared-memory transport's single copy fails there), and with 3
+// processes on 2 cores; --quiet: mpirun adds no banner of its own to a process's one-line error.
+const std::string kMpirun =
+    std::string(SLIPWALK_MPIEXEC) +
+    " --allow-run-as-root --oversubscribe --quiet --mca btl_vader_single_copy_mechanism none";
 /// 6400 configurations in 32 chunks, about a second on one thread: each process gets several.
 const std::string kGrid = " --energy-count 16 --alpha-count 16 --y0-count 25 --chunk-size 200 -q";
 
@@ -31,7 +36,8 @@ TEST_CASE("mpirun -n 2 and -n 3 write the data of one process", "[app][scan_grid
   CHECK(reference.run.processes == 1);
   for (int n : {2, 3}) {
     INFO(n << " processes");
-    const std::string out = (dir / ("n" + std::to_string(n) + ".h5")).string();
+    // (Not "n" + std::to_string(n): GCC 12 warns of an overlap in that concatenation, falsely.)
+    const std::string out = (dir / (std::to_string(n) + "_processes.h5")).string();
     const Run r =
         run(kMpirun + " -n " + std::to_string(n) + " " + kScanGrid + kGrid + " --threads 1 -o " + out);
     INFO(r.err);

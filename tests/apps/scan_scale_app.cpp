@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include <slipwalk/io/config.hpp>
 #include <slipwalk/io/error.hpp>
 #include <slipwalk/io/scan_file.hpp>
 #include <slipwalk/io/scan_journal.hpp>
@@ -211,7 +212,7 @@ TEST_CASE("scan_grid refuses bad axes and resumes of another scan in one line, t
     std::string says;
   } journals[] = {{"version 0.0.1-other" + here.substr(version.size()), "version 0.0.1-other"},
                   {scan_identity(finer, {}, 10), "count = 5"},
-                  {scan_identity(other_dt, {}, 10), "dt = 0.0005"}};
+                  {scan_identity(other_dt, {}, 10), "dt 0.0005 s"}};
   const fs::path journal = out + ".partial";
   for (const auto& j : journals) {
     ScanJournal::create(journal.string(), j.identity, spec, 10);

@@ -260,6 +260,48 @@ class AtlasPlots(PlotCase):
             self.assertIn("curve_point", ds.dims)
 
 
+class AxesPlots(PlotCase):
+    """The figures of scans over other axes: a 4-axis scan's walking fraction over (alpha,
+    stiffness), and a basin over (y0, vy0) at one energy and angle."""
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        cls.four = os.path.join(cls.dir, "four.h5")
+        cls.four_summary = subprocess.run(
+            [SCAN_GRID, *TINY_SCAN, "--stiffness-min", "12000", "--stiffness-max", "20000", "--stiffness-count", "3",
+             "-o", cls.four], capture_output=True, text=True, check=True).stdout
+        cls.basin = os.path.join(cls.dir, "basin.h5")
+        cls.basin_summary = subprocess.run(
+            [SCAN_GRID, "--energy", "839", "--alpha", "1.15", "--y0-absolute", "--y0-min", "0.98", "--y0-max", "1.0",
+             "--y0-count", "10", "--vy0-min", "-0.5", "--vy0-max", "0.3", "--vy0-count", "8", "--survival-steps", "10",
+             "-q", "-o", cls.basin], capture_output=True, text=True, check=True).stdout
+
+    def test_walking_fraction(self):
+        self.assert_figure("walking-fraction", "fraction.png", (8, 6), self.four)
+
+    def test_walking_fraction_counts_scan_grids_survivors(self):
+        scan = load_plot_module().Axes(self.four)
+        self.assertEqual(scan.dims, ["energy", "alpha", "y0_index", "stiffness"])
+        survived = int(re.search(r" 4:(\d+)", self.four_summary).group(1))
+        self.assertGreater(survived, 0)
+        self.assertEqual(int(scan.walks.sum()), survived)
+
+    def test_basin_area_is_its_survivors_cells(self):
+        out = os.path.join(self.dir, "basin.png")
+        done = self.plot("basin", self.basin, "--dpi", "40", "-o", out)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertEqual(png_size(out), (320, 260))
+        survived = int(re.search(r" 10:(\d+)", self.basin_summary).group(1))
+        self.assertGreater(survived, 0)
+        area = float(re.search(r"basin area ([0-9.e+-]+) m\^2/s", done.stdout).group(1))
+        cell = (0.02 / 10) * (0.8 / 8)  # [m] x [m/s]
+        self.assertAlmostEqual(area, survived * cell, delta=1e-5 * area)
+
+    def test_basin_needs_a_vy0_axis(self):
+        self.assert_refused("has no vy0 axis", "basin", self.four)
+
+
 class BadInput(PlotCase):
     def test_a_file_of_another_kind(self):
         self.assert_refused("not a slipwalk scan file (slipwalk_file = 'walk')", "scan", self.walk)
