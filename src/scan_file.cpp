@@ -312,7 +312,7 @@ ScanFile read_scan_file(const std::string& path) {
     case FieldType::int32: copy(file.read<std::int32_t>(f.name, shape)); break;
     case FieldType::int8:
       if (f.status) {
-        copy(file.read_flags(f.name, shape, h5::flags_of(kFileStatuses, status_name)));
+        copy(file.read_flags(f.name, shape, flag_set(kFileStatuses, status_name)));
       } else {
         copy(file.read<std::int8_t>(f.name, shape));
       }
