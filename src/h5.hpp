@@ -76,31 +76,13 @@ void write_attribute(hid_t object, const std::string& name, double value);
 void write_attribute(hid_t object, const std::string& name, std::int64_t value);
 void write_attribute(hid_t object, const std::string& name, std::span<const std::int8_t> values);
 
-/// The values of an int8 enumeration as CF writes them: `flag_values`, and `flag_meanings`, the
-/// name of each, space-separated.
-struct Flags {
-  std::vector<std::int8_t> values;
-  std::string meanings;
-};
-
-template <class Enum, std::size_t N, class Name>
-Flags flags_of(const std::array<Enum, N>& all, Name name) {
-  Flags f;
-  for (Enum e : all) {
-    f.values.push_back(static_cast<std::int8_t>(e));
-    if (!f.meanings.empty()) f.meanings += ' ';
-    f.meanings += name(e);
-  }
-  return f;
-}
-
 /// CF `flag_values` and `flag_meanings` on `dataset`.
-void write_flags(hid_t dataset, const Flags& flags);
+void write_flags(hid_t dataset, const FlagSet& flags);
 
 /// write_flags of the enumeration whose values are `all` and names `name`.
 template <class Enum, std::size_t N, class Name>
 void write_flags(hid_t dataset, const std::array<Enum, N>& all, Name name) {
-  write_flags(dataset, flags_of(all, name));
+  write_flags(dataset, flag_set(all, name));
 }
 
 /// The memory of a file being written (see h5.cpp).
@@ -109,12 +91,29 @@ struct FileImageDeleter {
   void operator()(FileImage* image) const;
 };
 
+/// Where a Writer builds its file: in memory, written out whole by close(); or on disk as it
+/// goes, for a file too large for memory (the streamed scan file), whose variables are written
+/// a range at a time (streamed_variable, write_range).
+enum class Storage : std::int8_t { memory, disk };
+
 /// A file being written: dimensions first, then variables on them.
 class Writer {
  public:
   /// A file that close() writes to `path`, replacing anything there: callers write to a
   /// temporary name (PendingOutput).
-  explicit Writer(std::string path);
+  explicit Writer(std::string path, Storage storage = Storage::memory);
+
+  /// A variable on `dims` whose values come later, by write_range(): chunked so that each chunk
+  /// is a contiguous range of its row-major values (the chunk cache then completes chunk after
+  /// chunk of values written in order), deflate-compressed.
+  template <class T>
+  Id streamed_variable(const std::string& name, const std::vector<std::string>& dims,
+                       const std::string& long_name, const std::string& units = "");
+
+  /// Writes the row-major values [first, first + values.size()) of `dataset` (a
+  /// streamed_variable).
+  template <class T>
+  void write_range(hid_t dataset, hsize_t first, std::span<const T> values);
 
   /// A dimension with a coordinate variable of the same name (in a group: its last part).
   template <class T>
@@ -147,7 +146,7 @@ class Writer {
   /// The file's memory, which the core driver allocates through us and leaves to us at its
   /// close, complete (H5Fget_file_image of the open file gives a superblock whose checksum
   /// does not match: HDF5 1.10 clears its status flags after checksumming it).
-  std::unique_ptr<FileImage, FileImageDeleter> image_;
+  std::unique_ptr<FileImage, FileImageDeleter> image_; ///< for Storage::memory only
   std::string path_;
   Id file_;
 };
@@ -178,13 +177,13 @@ class Reader {
   /// The int8 enumeration `name` of `expected` shape, whose `flag_values` and `flag_meanings`
   /// must be `flags` and whose every value one of them.
   std::vector<std::int8_t> read_flags(const std::string& name, const std::vector<hsize_t>& expected,
-                                      const Flags& flags) const;
+                                      const FlagSet& flags) const;
 
   /// read_flags as the enumeration itself, `all` its values and `name` their names.
   template <class Enum, std::size_t N, class Name>
   std::vector<Enum> read_enum(const std::string& variable, const std::vector<hsize_t>& expected,
                               const std::array<Enum, N>& all, Name name) const {
-    const std::vector<std::int8_t> raw = read_flags(variable, expected, flags_of(all, name));
+    const std::vector<std::int8_t> raw = read_flags(variable, expected, flag_set(all, name));
     std::vector<Enum> values(raw.size());
     for (std::size_t i = 0; i < raw.size(); ++i) values[i] = static_cast<Enum>(raw[i]);
     return values;
@@ -216,8 +215,7 @@ void read_fields(const Reader& file, const std::array<Field<Record>, N>& fields,
     case FieldType::float64: v = file.read<double>(f.name, shape); break;
     case FieldType::int8:
       if (f.flags) {
-        FlagSet flags = f.flags();
-        widen(file.read_flags(f.name, shape, Flags{std::move(flags.values), std::move(flags.meanings)}));
+        widen(file.read_flags(f.name, shape, f.flags()));
       } else {
         widen(file.read<std::int8_t>(f.name, shape));
       }
