@@ -220,8 +220,10 @@ void check_step_independence(const Families& full, const Families& half, Bifurca
 
 } // namespace
 
-TEST_CASE("At a located fold det(J - I) = 0 to 1e-8, the family turns back, and it is no branch point",
-          "[numeric][continuation][fold]") {
+TEST_CASE(
+    "At a located fold det(J - I) = 0 to 1e-8, the family turns back, it is no branch point, and none is "
+    "located twice",
+    "[numeric][continuation][fold]") {
   const Families& f = at_810(1.0);
   const std::vector<Bifurcation> folds = of_kind(f, BifurcationKind::fold);
   REQUIRE(!folds.empty());
@@ -233,6 +235,18 @@ TEST_CASE("At a located fold det(J - I) = 0 to 1e-8, the family turns back, and 
     for (const Bifurcation& bp : of_kind(f, BifurcationKind::branch_point)) {
       if (bp.branch == b.branch)
         CHECK(std::fabs(bp.at.parameter(Parameter::alpha) - b.at.parameter(Parameter::alpha)) > 1e-6);
+    }
+  }
+  // At 810 J the point search finds several gaits of one family; a start on a family followed
+  // already is not followed again, so no fold, flip or branch point appears twice.
+  for (std::size_t i = 0; i < f.bifurcations.size(); ++i) {
+    for (std::size_t j = i + 1; j < f.bifurcations.size(); ++j) {
+      const Bifurcation& a = f.bifurcations[i];
+      const Bifurcation& b = f.bifurcations[j];
+      if (a.kind != b.kind || a.kind == BifurcationKind::end || a.family != b.family) continue;
+      INFO(bifurcation_kind_name(a.kind) << " at alpha = " << a.at.parameter(Parameter::alpha));
+      CHECK(std::max(std::fabs(a.at.parameter(Parameter::alpha) - b.at.parameter(Parameter::alpha)),
+                     std::fabs(a.at.z.y - b.at.z.y)) > 1e-6);
     }
   }
 }
@@ -388,6 +402,25 @@ TEST_CASE("Every point of a Neimark-Sacker curve in (alpha, E) satisfies its def
                      std::fabs(g.parameter(Parameter::energy) - energy) < 1e-7);
   }
   CHECK(through_start);
+  // It stays in the box, and an end on its edge lies on the edge.
+  for (const CurveSample& p : curve->points) {
+    for (int k = 0; k < 2; ++k) {
+      const double v = p.gait.parameter(box.parameters[k]);
+      CHECK(v >= box.min[k] - 1e-9);
+      CHECK(v <= box.max[k] + 1e-9);
+    }
+  }
+  for (int side = 0; side < 2; ++side) {
+    if (curve->ends[side] != EndReason::range_start && curve->ends[side] != EndReason::range_end) continue;
+    const GaitSample& g = (side == 0 ? curve->points.front() : curve->points.back()).gait;
+    double distance = 1.0;
+    for (int k = 0; k < 2; ++k) {
+      const double v = g.parameter(box.parameters[k]);
+      distance = std::min({distance, std::fabs(v - box.min[k]) / continuation_scale(box.parameters[k]),
+                           std::fabs(v - box.max[k]) / continuation_scale(box.parameters[k])});
+    }
+    CHECK(distance < 1e-9);
+  }
   // A curve in two parameters: the energy changes along it.
   CHECK(lowest < energy - 1.0);
 }
