@@ -250,7 +250,7 @@ int main(int argc, char** argv) {
   {
     std::string arguments;
     for (int i = 1; i < argc; ++i) arguments += std::string(argv[i]) + '\0';
-    if (!team->agree(text_hash(arguments))) {
+    if (!team->agree(fnv1a(arguments.data(), arguments.size()))) {
       if (lead) print_error("scan_grid", "the MPI processes were given different arguments");
       return 1;
     }
@@ -331,7 +331,8 @@ int main(int argc, char** argv) {
     }
     const std::string identity = scan_identity(spec, integrator, chunk_size);
     // The same configuration file read on every node.
-    if (!team->agree(text_hash(identity))) throw Error("the MPI processes read different configurations");
+    if (!team->agree(fnv1a(identity.data(), identity.size())))
+      throw Error("the MPI processes read different configurations");
     ScanRun run{
         spec, integrator, 0, spec.grid.size(), 0.0, threads > 0 ? threads : detail::omp_max_threads()};
     run.processes = team->size();

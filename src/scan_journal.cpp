@@ -27,12 +27,6 @@ constexpr char kRecordTag[8] = {'S', 'W', 'C', 'H', 'U', 'N', 'K', '1'};
 constexpr std::uint64_t kMaxIdentity = 2u << 20;
 constexpr std::int64_t kSyncNs = 1'000'000'000;
 
-std::uint64_t fnv1a(const void* data, std::size_t size, std::uint64_t h = 14695981039346656037ull) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < size; ++i) h = (h ^ p[i]) * 1099511628211ull;
-  return h;
-}
-
 std::int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::steady_clock::now().time_since_epoch())
@@ -84,6 +78,12 @@ std::string first_difference(const std::string& journal, const std::string& here
 }
 
 } // namespace
+
+std::uint64_t fnv1a(const void* data, std::size_t size, std::uint64_t h) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < size; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
 
 std::int64_t default_chunk_size(std::int64_t size) {
   const std::int64_t fit = (size + kMaxChunks - 1) / kMaxChunks;

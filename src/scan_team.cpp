@@ -19,12 +19,6 @@ namespace {
 
 } // namespace
 
-std::uint64_t text_hash(const std::string& text) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
 #if SLIPWALK_WITH_MPI
 
 bool ScanTeam::built_with_mpi() { return true; }

@@ -27,7 +27,7 @@ class ScanTeam {
   /// Whether this build has MPI.
   static bool built_with_mpi();
 
-  /// Whether every process holds the same `hash` (collective).
+  /// Whether every process holds the same `hash` (collective; scan_journal.hpp's fnv1a).
   bool agree(std::uint64_t hash) const;
   /// Rank 0's `ok` on every process (collective).
   bool broadcast(bool ok) const;
@@ -53,8 +53,5 @@ class ScanTeam {
   int running_workers_ = 0;
   bool initialized_ = false;
 };
-
-/// FNV-1a of `text`, for ScanTeam::agree.
-std::uint64_t text_hash(const std::string& text);
 
 } // namespace slipwalk

@@ -49,6 +49,10 @@ std::string check_chunk_size(std::int64_t chunk_size, std::int64_t size);
 /// The identity of a scan's results (see above).
 std::string scan_identity(const ScanSpec& spec, const Integrator& integrator, std::int64_t chunk_size);
 
+/// The 64-bit FNV-1a hash of `size` bytes at `data`, continuing from `h`: the journal's
+/// checksums, and what MPI processes compare to agree on their arguments.
+std::uint64_t fnv1a(const void* data, std::size_t size, std::uint64_t h = 14695981039346656037ull);
+
 /// Whether `path` is a regular file that begins as a journal does.
 bool is_scan_journal(const std::string& path);
 
