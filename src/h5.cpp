@@ -383,13 +383,18 @@ Id Writer::variable(const std::string& name, const std::vector<std::string>& dim
             "write " + name);
     }
   }
+  describe(ds.get(), name, dims, long_name, units);
+  return ds;
+}
+
+void Writer::describe(hid_t dataset, const std::string& name, const std::vector<std::string>& dims,
+                      const std::string& long_name, const std::string& units) const {
   for (unsigned i = 0; i < dims.size(); ++i) {
     Id scale(H5Dopen2(file_.get(), dims[i].c_str(), H5P_DEFAULT), H5Dclose);
-    check(H5DSattach_scale(ds.get(), scale.get(), i), "attach " + dims[i] + " to " + name);
+    check(H5DSattach_scale(dataset, scale.get(), i), "attach " + dims[i] + " to " + name);
   }
-  write_attribute(ds.get(), "long_name", long_name);
-  if (!units.empty()) write_attribute(ds.get(), "units", units);
-  return ds;
+  write_attribute(dataset, "long_name", long_name);
+  if (!units.empty()) write_attribute(dataset, "units", units);
 }
 
 void Writer::group(const std::string& name) {
@@ -429,12 +434,7 @@ Id Writer::streamed_variable(const std::string& name, const std::vector<std::str
                    dapl.get()),
         H5Dclose);
   check(ds.get(), "create " + name + " in " + path_);
-  for (unsigned i = 0; i < dims.size(); ++i) {
-    Id scale(H5Dopen2(file_.get(), dims[i].c_str(), H5P_DEFAULT), H5Dclose);
-    check(H5DSattach_scale(ds.get(), scale.get(), i), "attach " + dims[i] + " to " + name);
-  }
-  write_attribute(ds.get(), "long_name", long_name);
-  if (!units.empty()) write_attribute(ds.get(), "units", units);
+  describe(ds.get(), name, dims, long_name, units);
   return ds;
 }
 

@@ -142,6 +142,9 @@ class Writer {
   Id create_dataset(const std::string& name, hid_t type, const std::vector<hsize_t>& shape,
                     std::vector<hsize_t>& chunk);
   std::vector<hsize_t> shape_of(const std::vector<std::string>& dims) const;
+  /// Attaches `dims`' scales to `dataset` (variable `name`) and writes its long_name and units.
+  void describe(hid_t dataset, const std::string& name, const std::vector<std::string>& dims,
+                const std::string& long_name, const std::string& units) const;
 
   /// The file's memory, which the core driver allocates through us and leaves to us at its
   /// close, complete (H5Fget_file_image of the open file gives a superblock whose checksum
