@@ -106,17 +106,18 @@ void keep(const T& v) {
   asm volatile("" : : "g"(&v) : "memory");
 }
 
-/// ns per RK4 step of the step kernel alone (no events): one walker's, or a pack of `L` lanes'.
-template <class T>
-double kernel_ns(bool double_support, int steps, int repeats) {
+/// ns per RK4 step of the step kernel alone (no events, no guards): one walker's, or a pack of
+/// lanes', inlined as in the lockstep.
+template <class T, bool DoubleSupport>
+double kernel_ns(int steps, int repeats) {
   const ModelConstants<> c = model_constants(ModelParameters{});
   const ModelConstants<T> legs{T(c.mass), T(c.rest_length), T(c.stiffness), T(c.stiffness_per_mass),
                                T(c.gravity)};
   const T lead(0.3);
   const T trail(-0.3);
-  const auto f = [&](const State<T>& s) {
+  const auto f = [&](const State<T>& s) SLIPWALK_INLINE_LAMBDA {
     const LegPull<T> a = leg_pull(s, lead, legs, false);
-    if (!double_support) return State<T>{s.vx, s.vy, a.ax, a.ay - legs.gravity};
+    if constexpr (!DoubleSupport) return State<T>{s.vx, s.vy, a.ax, a.ay - legs.gravity};
     const LegPull<T> b = leg_pull(s, trail, legs, false);
     return State<T>{s.vx, s.vy, a.ax + b.ax, a.ay + b.ay - legs.gravity};
   };
@@ -223,11 +224,32 @@ int main(int argc, char** argv) {
     for (std::int64_t n = 0; n < spec.grid.size(); ++n) run_configuration(spec, n, x);
   });
   line("one walker at a time, 1 thread", one_at_a_time, 1);
+  // The lockstep at 1, 4 and 8 lanes (run_scan's is kLanes), with the share of lane-steps that
+  // advanced a walker.
+  const auto lanes = [&]<int L>(std::integral_constant<int, L>) {
+    LaneUse use;
+    const Timing t = median_time(repeats, [&] {
+      ScanResults x(spec);
+      use = {};
+      detail::run_scan_lockstep<L>(spec, 0, spec.grid.size(), x, {}, 1, &use);
+    });
+    const std::string what = "lockstep, " + std::to_string(L) + (L == 1 ? " lane" : " lanes") + ", 1 thread";
+    line(what.c_str(), t, 1);
+    std::printf("  %-34s %.1f %% of %lld lane-steps advanced a walker\n", "",
+                100.0 * use.lane_steps / (double(L) * use.pack_steps),
+                static_cast<long long>(L * use.pack_steps));
+    return t;
+  };
+  lanes(std::integral_constant<int, 1>{});
+#if SLIPWALK_SIMD
+  lanes(std::integral_constant<int, 4>{});
+  lanes(std::integral_constant<int, 8>{});
+#endif
   const Timing lockstep_1 = median_time(repeats, [&] {
     ScanResults x(spec);
     run_scan(spec, 0, spec.grid.size(), x, {1, {}});
   });
-  line("lockstep (run_scan), 1 thread", lockstep_1, 1);
+  line(("lockstep (run_scan, " + std::to_string(kLanes) + " lanes), 1 thread").c_str(), lockstep_1, 1);
   const Timing lockstep_all = median_time(repeats, [&] {
     ScanResults x(spec);
     run_scan(spec, 0, spec.grid.size(), x, {cores, {}});
@@ -266,16 +288,24 @@ int main(int argc, char** argv) {
   }
 #endif
 
-  using Pack = detail::Lanes<kLanes>::Pack;
   constexpr int kKernelSteps = 2000000;
-  std::printf("\nRK4 step kernel (no events), ns per step and trajectory, 1 thread:\n");
-  std::printf("  %-22s %10.1f single support %10.1f double support\n", "one trajectory",
-              kernel_ns<double>(false, kKernelSteps, repeats),
-              kernel_ns<double>(true, kKernelSteps, repeats));
-  std::printf("  %-22s %10.1f single support %10.1f double support\n",
-              (std::to_string(kLanes) + " lanes in lockstep").c_str(),
-              kernel_ns<Pack>(false, kKernelSteps / kLanes, repeats),
-              kernel_ns<Pack>(true, kKernelSteps / kLanes, repeats));
+  std::printf("\nRK4 step kernel (no events, no guards), ns per step and trajectory, 1 thread:\n");
+  double kernel_at_lanes = 0.0;
+  const auto kernel = [&]<int L>(std::integral_constant<int, L>) {
+    using Pack = typename detail::Lanes<L>::Pack;
+    const double single = kernel_ns<Pack, false>(kKernelSteps / L, repeats);
+    const double both = kernel_ns<Pack, true>(kKernelSteps / L, repeats);
+    std::printf("  %-22s %10.1f single support %10.1f double support\n",
+                (std::to_string(L) + (L == 1 ? " lane" : " lanes")).c_str(), single, both);
+    if (L == kLanes) kernel_at_lanes = both;
+  };
+  kernel(std::integral_constant<int, 1>{});
+#if SLIPWALK_SIMD
+  kernel(std::integral_constant<int, 4>{});
+  kernel(std::integral_constant<int, 8>{});
+#endif
+  std::printf("  the seed scan at %d lanes (1 thread) costs %.2fx the double-support kernel at %d lanes\n",
+              kLanes, lockstep_1.wall * 1e9 / steps / kernel_at_lanes, kLanes);
 
   {
     // The stride map at the seed scan's fixed points (map dt 1e-4 s), one walker at a time: P
@@ -312,6 +342,20 @@ int main(int argc, char** argv) {
         fp.gaits.size(), plain.wall * 1e6 / n, exact.wall * 1e6 / n, exact.wall / plain.wall,
         with_alpha.wall * 1e6 / n, with_alpha.wall / plain.wall, differences.wall * 1e6 / n,
         differences.wall / plain.wall);
+  }
+
+  {
+    // find_fixed_points' point mode at one (E, alpha): 200 symmetric samples, then Newton from
+    // 132 starts and the symmetric roots, on all threads.
+    WalkSettings map;
+    map.touchdown_angle = 1.15;
+    map.dt = 1e-4;
+    std::size_t found = 0;
+    const Timing point = median_time(repeats, [&] { found = fixed_points_at(map, 839.0, {}).size(); });
+    std::printf(
+        "\npoint mode at E = 839 J, alpha = 1.15 rad, map dt 1e-4 s, %d threads: %.3f s wall, %.3f s CPU, "
+        "%zu fixed points\n",
+        cores, point.wall, point.cpu, found);
   }
 
   const Timing pipeline = median_time(repeats, [&] {

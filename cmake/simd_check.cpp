@@ -9,8 +9,10 @@ namespace stdx = std::experimental;
 
 template <int L>
 bool lanes_work(int seed) {
-  using Pack = stdx::fixed_size_simd<double, L>;
-  using Mask = stdx::fixed_size_simd_mask<double, L>;
+  // The lanes' types (include/slipwalk/detail/lanes.hpp): native where the machine has L doubles.
+  using Abi = stdx::simd_abi::deduce_t<double, L>;
+  using Pack = stdx::simd<double, Abi>;
+  using Mask = stdx::simd_mask<double, Abi>;
   // The inputs depend on argc, so that nothing is folded at compile time.
   const Pack a([&](int i) { return seed + 0.37 * i; });
   const Pack b([&](int i) { return 10.0 * (i + 1) - seed; });
@@ -38,4 +40,8 @@ bool lanes_work(int seed) {
   return stdx::any_of(m) && !stdx::none_of(m) && stdx::none_of(m && !m) && !stdx::all_of(m);
 }
 
-int main(int argc, char**) { return lanes_work<4>(argc) && lanes_work<8>(argc) ? 0 : 1; }
+int main(int argc, char**) {
+  // The scan's lanes (the native width) and the 4 and 8 of the tests and the benchmark.
+  constexpr int native = int(stdx::native_simd<double>::size());
+  return lanes_work<native>(argc) && lanes_work<4>(argc) && lanes_work<8>(argc) ? 0 : 1;
+}

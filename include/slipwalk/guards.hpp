@@ -147,7 +147,9 @@ namespace detail {
 /// that each entry's properties are constants where f is compiled.
 template <class F>
 SLIPWALK_INLINE void for_each_guard(F&& f) {
-  [&]<std::size_t... I>(std::index_sequence<I...>) { (f(std::integral_constant<std::size_t, I>{}), ...); }
+  [&]<std::size_t... I>(std::index_sequence<I...>) SLIPWALK_INLINE_LAMBDA {
+    (f(std::integral_constant<std::size_t, I>{}), ...);
+  }
   (std::make_index_sequence<kGuardCount>{});
 }
 
@@ -275,7 +277,7 @@ SLIPWALK_INLINE StepCheck<M> check_step_end(const Flow<T, M>& flow, const Mode<T
                                             const State<T>& end, const Evaluation<T>& e, Rules rules,
                                             double dt, double max_stride_time) {
   StepCheck<M> c{{}, M(false), flow.armed, M(false)};
-  detail::for_each_guard([&](auto index) {
+  detail::for_each_guard([&](auto index) SLIPWALK_INLINE_LAMBDA {
     constexpr std::size_t i = decltype(index)::value;
     constexpr const GuardRule& r = kGuardRules[i];
     M fired(false);

@@ -7,7 +7,10 @@
 /// leaves the floating-point units mostly waiting. Lanes are independent trajectories that fill
 /// them. A step without an event, by far the most common, is done here for all lanes together:
 /// the RK4 step, the guards at its end and the bookkeeping of an accepted step, all by the
-/// templates of model.hpp and guards.hpp that the single walker runs too. A lane whose step
+/// templates of model.hpp and guards.hpp that the single walker runs too. Such steps follow each
+/// other in one tight loop with the lanes' flow in local variables, left only where some lane's
+/// step has an event: the guards are then off the chain of dependent square roots and divisions
+/// that bounds a step, and the processor overlaps them with the next step. A lane whose step
 /// contains an event (or reaches the timeout) is handed back to its walker's own finish_step,
 /// which locates and applies it exactly as in a single run; the other lanes are unaffected.
 /// The lanes hold each walker's Mode and Flow (guards.hpp), taken from the walker and given back
@@ -45,6 +48,13 @@ State<> lane(const State<T>& s, int i) {
 
 } // namespace detail
 
+/// What a batch's lanes did: `pack_steps` steps of all L lanes, of which `lane_steps` lane-steps
+/// advanced a walker (the rest were idle lanes, or steps that an event in their lane replaced).
+struct LaneUse {
+  std::int64_t pack_steps = 0;
+  std::int64_t lane_steps = 0;
+};
+
 /// Runs jobs, each a struct with a `Walker walker` and an `observer` for it, L lanes at a time.
 /// Walkers may differ in their model, angle, energy and start; they must share the rules, dt,
 /// max_stride_time and locate_events (a scan's runs of one kind do). Their observers must not
@@ -58,10 +68,11 @@ class Lockstep {
   /// Takes jobs from `source(std::optional<Job>&)`, which emplaces one and returns true or
   /// returns false when there are no more, runs each to its end and passes it to `sink(Job&)`.
   template <class Source, class Sink>
-  static void run(Source&& source, Sink&& sink) {
+  static LaneUse run(Source&& source, Sink&& sink) {
     Lockstep batch;
     for (int lane = 0; lane < L; ++lane) batch.refill(lane, source, sink);
-    while (detail::any_of(batch.active_)) batch.step(source, sink);
+    while (detail::any_of(batch.active_)) batch.advance(source, sink);
+    return batch.use_;
   }
 
  private:
@@ -116,13 +127,15 @@ class Lockstep {
     }
     set(lane, w.mode(), w.flow());
     detail::set_lane(active_, lane, true);
-    steps_[lane] = 0;
+    detail::set_lane(steps_, lane, 0.0);
   }
 
   /// Gives lane `lane`'s flow back to its walker.
   void store(int lane) {
-    jobs_[lane]->walker.resume(flow_of(lane), steps_[lane]);
-    steps_[lane] = 0;
+    const auto steps = static_cast<std::int64_t>(detail::lane(steps_, lane));
+    jobs_[lane]->walker.resume(flow_of(lane), steps);
+    use_.lane_steps += steps;
+    detail::set_lane(steps_, lane, 0.0);
   }
 
   template <class Source, class Sink>
@@ -137,22 +150,40 @@ class Lockstep {
     jobs_[lane].reset();
   }
 
+  /// Steps all lanes until some lane's step has an event (or reaches the timeout), then hands
+  /// those lanes to their walkers; the others take that step as well.
   template <class Source, class Sink>
-  void step(Source& source, Sink& sink) {
+  void advance(Source& source, Sink& sink) {
     const double dt = shared_.dt;
-    const auto derivative = [this](const State<Pack>& s) {
-      return evaluate(s, mode_.contacts, mode_.model, clipping_).derivative;
+    const Rules rules = shared_.rules;
+    const double max_stride_time = shared_.max_stride_time;
+    const Clipping clipping = clipping_;
+    const Mask active = active_;
+    const Mode<Pack, Mask> mode = mode_;
+    Flow<Pack, Mask> flow = flow_;
+    Pack steps = steps_;
+    const auto derivative = [&](const State<Pack>& s) SLIPWALK_INLINE_LAMBDA {
+      return evaluate(s, mode.contacts, mode.model, clipping).derivative;
     };
-    const State<Pack> end = rk4_step(derivative, flow_.s, flow_.f, dt);
-    const Evaluation<Pack> e = evaluate(end, mode_.contacts, mode_.model, clipping_);
-    const StepCheck<Mask> check =
-        check_step_end(flow_, mode_, end, e, shared_.rules, dt, shared_.max_stride_time);
-    const Mask handover = active_ && (check.any || check.timeout);
-    const Mask accept = active_ && !handover;
-    accept_step(flow_, mode_, end, e, accept, check.armed, dt);
-    for (int lane = 0; lane < L; ++lane) steps_[lane] += detail::lane(accept, lane) ? 1 : 0;
+    State<Pack> end;
+    Evaluation<Pack> e;
+    StepCheck<Mask> check;
+    Mask handover;
+    for (;;) {
+      end = rk4_step(derivative, flow.s, flow.f, dt);
+      e = evaluate(end, mode.contacts, mode.model, clipping);
+      check = check_step_end(flow, mode, end, e, rules, dt, max_stride_time);
+      handover = active && (check.any || check.timeout);
+      ++use_.pack_steps;
+      if (detail::any_of(handover)) break;
+      accept_step(flow, mode, end, e, active, check.armed, dt);
+      steps = detail::select(active, steps + 1.0, steps);
+    }
+    const Mask accept = active && !handover;
+    accept_step(flow, mode, end, e, accept, check.armed, dt);
+    flow_ = flow;
+    steps_ = detail::select(accept, steps + 1.0, steps);
 
-    if (detail::none_of(handover)) return;
     for (int lane = 0; lane < L; ++lane) {
       if (!detail::lane(handover, lane)) continue;
       store(lane);
@@ -178,7 +209,8 @@ class Lockstep {
   Mode<Pack, Mask> mode_{};
   Flow<Pack, Mask> flow_{};
   Mask active_{};
-  std::array<std::int64_t, L> steps_{};
+  Pack steps_{}; ///< each lane's steps since its walker last had its flow (exact in a double)
+  LaneUse use_;
 };
 
 } // namespace slipwalk

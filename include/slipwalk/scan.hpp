@@ -242,11 +242,13 @@ struct SurvivalJob {
   std::int64_t n;
 };
 
-/// run_scan with RK4 walkers: each thread runs lockstep batches, first of stride runs, then of
-/// the survival tests of the configurations that completed them. Configurations go to lanes in
-/// whatever order the threads take them; each one's results do not depend on it.
-inline bool run_scan_lockstep(const ScanSpec& spec, std::int64_t begin, std::int64_t end, ScanResults& r,
-                              const ScanOptions& options, int threads) {
+/// run_scan with RK4 walkers: each thread runs lockstep batches of L lanes, first of stride runs,
+/// then of the survival tests of the configurations that completed them. Configurations go to
+/// lanes in whatever order the threads take them; each one's results do not depend on it. With
+/// `use`, adds what the lanes did to it.
+template <int L = kLanes>
+bool run_scan_lockstep(const ScanSpec& spec, std::int64_t begin, std::int64_t end, ScanResults& r,
+                       const ScanOptions& options, int threads, LaneUse* use = nullptr) {
   std::atomic<std::int64_t> next_stride{begin};
   std::atomic<std::int64_t> next_survival{begin};
   std::atomic<std::int64_t> done{0};
@@ -258,7 +260,7 @@ inline bool run_scan_lockstep(const ScanSpec& spec, std::int64_t begin, std::int
   };
 #pragma omp parallel num_threads(threads)
   {
-    Lockstep<kLanes, StrideJob>::run(
+    const LaneUse strides = Lockstep<L, StrideJob>::run(
         [&](std::optional<StrideJob>& job) {
           const std::int64_t n = next_stride.fetch_add(1, std::memory_order_relaxed);
           if (n >= end || cancelled.load(std::memory_order_relaxed)) return false;
@@ -271,7 +273,7 @@ inline bool run_scan_lockstep(const ScanSpec& spec, std::int64_t begin, std::int
           if (!tests_survival(spec, r, job.n)) finished();
         });
 #pragma omp barrier
-    Lockstep<kLanes, SurvivalJob>::run(
+    const LaneUse survival = Lockstep<L, SurvivalJob>::run(
         [&](std::optional<SurvivalJob>& job) {
           std::int64_t n = next_survival.fetch_add(1, std::memory_order_relaxed);
           while (n < end && !tests_survival(spec, r, n))
@@ -285,6 +287,13 @@ inline bool run_scan_lockstep(const ScanSpec& spec, std::int64_t begin, std::int
           record_survival(job.walker, job.n, r);
           finished();
         });
+    if (use != nullptr) {
+#pragma omp critical(slipwalk_lane_use)
+      {
+        use->pack_steps += strides.pack_steps + survival.pack_steps;
+        use->lane_steps += strides.lane_steps + survival.lane_steps;
+      }
+    }
   }
   return !cancelled.load();
 }

@@ -97,6 +97,12 @@ void check_lockstep_matches_single_runs() {
 } // namespace
 
 TEST_CASE("Walkers entering the lanes in every phase, each with its own model, end as alone", "[lockstep]") {
+  // 1 lane; with SIMD packs 4 and 8, each native or emulated depending on the machine, and the
+  // scan's kLanes.
   check_lockstep_matches_single_runs<1>();
-  check_lockstep_matches_single_runs<kLanes>();
+#if SLIPWALK_SIMD
+  check_lockstep_matches_single_runs<4>();
+  check_lockstep_matches_single_runs<8>();
+  if constexpr (kLanes != 4 && kLanes != 8) check_lockstep_matches_single_runs<kLanes>();
+#endif
 }

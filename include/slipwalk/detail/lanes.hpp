@@ -25,7 +25,8 @@
 
 namespace slipwalk::detail {
 
-/// The number and mask types of L lanes.
+/// The number and mask types of L lanes: the native vector of L doubles where the machine has
+/// one (2 with SSE2, 4 with AVX, 8 with AVX-512), else libstdc++'s fixed_size emulation.
 template <int L>
 struct Lanes;
 
@@ -48,8 +49,9 @@ namespace stdx = std::experimental;
 
 template <int L>
 struct Lanes {
-  using Pack = stdx::fixed_size_simd<double, L>;
-  using Mask = stdx::fixed_size_simd_mask<double, L>;
+  using Abi = stdx::simd_abi::deduce_t<double, L>;
+  using Pack = stdx::simd<double, Abi>;
+  using Mask = stdx::simd_mask<double, Abi>;
 };
 
 template <class Abi>
@@ -91,10 +93,16 @@ SLIPWALK_INLINE void set_lane(stdx::simd_mask<double, Abi>& m, int i, bool v) {
 
 namespace slipwalk {
 
-/// Lanes of a lockstep batch. Measured on AVX-512 (Sapphire Rapids), ns per RK4 step in the
-/// same run: 4 lanes 18.5, 8 lanes 27, 16 lanes 75 (a step's 16-lane packs no longer fit the
-/// registers), one walker alone 52. The square root and the division dominate; four lanes in a
-/// 256-bit register keep them busy with the fewest lanes left waiting for a double-support lane.
-inline constexpr int kLanes = SLIPWALK_SIMD ? 4 : 1;
+/// Lanes of a lockstep batch: as many as the widest native vector of doubles holds, chosen at
+/// build time (the Release build compiles for this machine, -march=native). Measured on AVX-512
+/// (AMD EPYC), ns per RK4 step of the seed scan in one run: 8 lanes 9.7, 4 lanes 21.1,
+/// one walker alone 62.1. A step is bound by the latency of its chain of square roots and
+/// divisions, which more lanes in one instruction share; wider than native (16 lanes, emulated
+/// by fixed_size) GCC 12 no longer inlines the packs' operations and a step costs 8 times more.
+#if SLIPWALK_SIMD
+inline constexpr int kLanes = int(detail::stdx::native_simd<double>::size());
+#else
+inline constexpr int kLanes = 1;
+#endif
 
 } // namespace slipwalk
