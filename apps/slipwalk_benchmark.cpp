@@ -224,8 +224,9 @@ int main(int argc, char** argv) {
     for (std::int64_t n = 0; n < spec.grid.size(); ++n) run_configuration(spec, n, x);
   });
   line("one walker at a time, 1 thread", one_at_a_time, 1);
-  // The lockstep at 1, 4 and 8 lanes (run_scan's is kLanes), with the share of lane-steps that
-  // advanced a walker.
+  // The lockstep at 1, 4 and 8 lanes, and at run_scan's kLanes if it is none of them, with the
+  // share of lane-steps that advanced a walker.
+  Timing lockstep_1{};
   const auto lanes = [&]<int L>(std::integral_constant<int, L>) {
     LaneUse use;
     const Timing t = median_time(repeats, [&] {
@@ -238,18 +239,14 @@ int main(int argc, char** argv) {
     std::printf("  %-34s %.1f %% of %lld lane-steps advanced a walker\n", "",
                 100.0 * use.lane_steps / (double(L) * use.pack_steps),
                 static_cast<long long>(L * use.pack_steps));
-    return t;
+    if (L == kLanes) lockstep_1 = t;
   };
   lanes(std::integral_constant<int, 1>{});
 #if SLIPWALK_SIMD
   lanes(std::integral_constant<int, 4>{});
   lanes(std::integral_constant<int, 8>{});
+  if constexpr (kLanes != 1 && kLanes != 4 && kLanes != 8) lanes(std::integral_constant<int, kLanes>{});
 #endif
-  const Timing lockstep_1 = median_time(repeats, [&] {
-    ScanResults x(spec);
-    run_scan(spec, 0, spec.grid.size(), x, {1, {}});
-  });
-  line(("lockstep (run_scan, " + std::to_string(kLanes) + " lanes), 1 thread").c_str(), lockstep_1, 1);
   const Timing lockstep_all = median_time(repeats, [&] {
     ScanResults x(spec);
     run_scan(spec, 0, spec.grid.size(), x, {cores, {}});

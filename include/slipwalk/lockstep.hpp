@@ -162,6 +162,7 @@ class Lockstep {
     const Mode<Pack, Mask> mode = mode_;
     Flow<Pack, Mask> flow = flow_;
     Pack steps = steps_;
+    std::int64_t pack_steps = 0;
     const auto derivative = [&](const State<Pack>& s) SLIPWALK_INLINE_LAMBDA {
       return evaluate(s, mode.contacts, mode.model, clipping).derivative;
     };
@@ -174,8 +175,10 @@ class Lockstep {
       e = evaluate(end, mode.contacts, mode.model, clipping);
       check = check_step_end(flow, mode, end, e, rules, dt, max_stride_time);
       handover = active && (check.any || check.timeout);
-      ++use_.pack_steps;
+      ++pack_steps;
       if (detail::any_of(handover)) break;
+      // No lane hands over: every active lane accepts, by a mask known before the step, so the
+      // next step does not wait for this one's guards.
       accept_step(flow, mode, end, e, active, check.armed, dt);
       steps = detail::select(active, steps + 1.0, steps);
     }
@@ -183,6 +186,7 @@ class Lockstep {
     accept_step(flow, mode, end, e, accept, check.armed, dt);
     flow_ = flow;
     steps_ = detail::select(accept, steps + 1.0, steps);
+    use_.pack_steps += pack_steps;
 
     for (int lane = 0; lane < L; ++lane) {
       if (!detail::lane(handover, lane)) continue;
