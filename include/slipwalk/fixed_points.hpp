@@ -10,11 +10,15 @@
 /// distance that widens near a bifurcation, where Newton's points of one gait spread out.
 #include <Eigen/Dense>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -75,6 +79,138 @@ inline bool near_bifurcation(const FixedPoint& g) {
 /// The residual Newton polishes a gait near a bifurcation to (see refine_and_merge) [m, m/s].
 inline constexpr double kPolishTolerance = 1e-13;
 
+namespace detail {
+
+/// A stride of a Newton run in a lockstep lane: which run, which of its steps and halvings.
+struct NewtonJob : VariationalJob<0> {
+  NewtonJob(const WalkSettings& settings, double energy, VloState z, std::int64_t run, int generation,
+            int halving)
+      : VariationalJob<0>(settings, energy, z, kNoParameters),
+        run(run),
+        generation(generation),
+        halving(halving) {}
+  static constexpr std::array<Parameter, 0> kNoParameters{};
+  std::int64_t run;
+  int generation;
+  int halving;
+};
+
+/// A Newton run of refine_all and the trials of its current step asked for ahead of it.
+struct NewtonSearch {
+  NewtonRun run;
+  std::uint32_t issued = 0; ///< the halvings of the current step given to a lane, by bit
+  std::array<std::optional<StrideDerivatives>, NewtonRun::kHalvings> ahead{}; ///< arrived early
+};
+
+/// Newton (NewtonRun) from each start i at (settings_of(i), energies[i]) with `newton`; the
+/// starts skipped on a stop request come back unconverged and are discarded by the caller.
+///
+/// RK4 walkers with the variational Jacobian run the strides of many Newton runs in lockstep
+/// lanes, a batch a thread, each thread taking starts as its lanes free; a run's next stride
+/// takes the lane of its last at once. When no run waits for a lane (the last starts have been
+/// taken), an idle lane computes a trial some run will ask for should its current trial fail
+/// (the step halved once more): the line searches of the last runs, which would otherwise leave
+/// the lanes idle, then cost a stride a step instead of one a halving. A run takes only the
+/// strides it asks for, in its own order, so each computes exactly what refine_fixed_point does
+/// from its start, and the result is the same for any thread and lane count. Other walkers
+/// refine each start with refine_fixed_point, in parallel.
+template <class Walkers, class SettingsOf>
+std::vector<FixedPoint> refine_all(const std::vector<VloState>& starts, const std::vector<double>& energies,
+                                   SettingsOf settings_of, const NewtonOptions& newton,
+                                   const Walkers& walkers, const StopRequest& stop) {
+  const auto n = static_cast<std::int64_t>(starts.size());
+  std::vector<FixedPoint> refined(n);
+  if constexpr (std::is_same_v<Walkers, Rk4Walkers>) {
+    if (newton.jacobian == JacobianMethod::variational) {
+      std::vector<std::optional<NewtonSearch>> searches(n); // each touched by one thread only
+      std::atomic<std::int64_t> next_start{0};
+#pragma omp parallel
+      {
+        std::deque<std::int64_t> ready;  // this thread's runs waiting for a lane
+        std::vector<std::int64_t> going; // and all of its runs not yet done
+        std::size_t turn = 0;            // whose trial a lane computes ahead next
+        const auto take_start = [&] {
+          const std::int64_t i = next_start++;
+          if (i >= n || (stop && stop())) return false;
+          searches[i].emplace(NewtonSearch{NewtonRun(settings_of(i), energies[i], starts[i], newton, true)});
+          ready.push_back(i);
+          going.push_back(i);
+          return true;
+        };
+        // Gives lane `job` run i's trial k halvings past the one it asks for.
+        const auto issue = [&](std::optional<NewtonJob>& job, std::int64_t i, int k, VloState z) {
+          NewtonSearch& s = *searches[i];
+          const int h = s.run.halving() + k;
+          s.issued |= 1u << h;
+          job.emplace(settings_of(i), energies[i], z, i, s.run.generation(), h);
+        };
+        const auto source = [&](std::optional<NewtonJob>& job) {
+          if (ready.empty()) take_start();
+          if (!ready.empty()) {
+            const std::int64_t i = ready.front();
+            ready.pop_front();
+            issue(job, i, 0, searches[i]->run.point());
+            return true;
+          }
+          for (std::size_t tried = 0; tried < going.size(); ++tried) {
+            const std::int64_t i = going[turn++ % going.size()];
+            const NewtonSearch& s = *searches[i];
+            for (int k = 1; const std::optional<VloState> z = s.run.lookahead(k); ++k) {
+              const int h = s.run.halving() + k;
+              if ((s.issued >> h & 1u) == 0 && !s.ahead[h]) {
+                issue(job, i, k, *z);
+                return true;
+              }
+            }
+          }
+          return false;
+        };
+        // Hands run i the stride it asked for, and then any it asks for next that arrived early.
+        const auto deliver = [&](std::int64_t i, StrideDerivatives d) {
+          NewtonSearch& s = *searches[i];
+          for (;;) {
+            const int generation = s.run.generation();
+            s.run.take_stride(d);
+            if (s.run.need() != NewtonRun::Need::stride) {
+              refined[i] = s.run.result();
+              searches[i].reset();
+              going.erase(std::find(going.begin(), going.end(), i));
+              return;
+            }
+            if (s.run.generation() != generation) { // a new step: the trials of the last are moot
+              s.issued = 0;
+              s.ahead = {};
+            }
+            std::optional<StrideDerivatives>& early = s.ahead[s.run.halving()];
+            if (!early) break;
+            d = *early;
+            early.reset();
+          }
+          if ((s.issued >> s.run.halving() & 1u) == 0) ready.push_front(i); // else it is in a lane
+        };
+        const auto sink = [&](NewtonJob& job) {
+          const StrideDerivatives& d = job.finish();
+          if (!searches[job.run]) return; // the run ended while this trial was in a lane
+          NewtonSearch& s = *searches[job.run];
+          if (job.generation != s.run.generation()) return; // a trial of a step already taken
+          if (job.halving == s.run.halving()) return deliver(job.run, d);
+          s.ahead[job.halving] = d;
+        };
+        Lockstep<kLanes, NewtonJob>::run(source, sink);
+      }
+      return refined;
+    }
+  }
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (stop && stop()) continue;
+    refined[i] = refine_fixed_point(settings_of(i), energies[i], starts[i], newton, walkers);
+  }
+  return refined;
+}
+
+} // namespace detail
+
 /// Refines each start (in parallel, OpenMP) and returns for each the index of its gait in
 /// `gaits` (appended in the order of their first start, so the result is the same for any
 /// thread count), or -1.
@@ -90,18 +226,23 @@ std::vector<int> refine_and_merge(const std::vector<VloState>& starts, const std
                                   SettingsOf settings_of, const NewtonOptions& newton, const Walkers& walkers,
                                   std::vector<FixedPoint>& gaits, const StopRequest& stop = {}) {
   const auto n = static_cast<std::int64_t>(starts.size());
-  std::vector<FixedPoint> refined(n);
+  std::vector<FixedPoint> refined = detail::refine_all(starts, energies, settings_of, newton, walkers, stop);
   NewtonOptions polish = newton;
   polish.tolerance = std::min(newton.tolerance, kPolishTolerance);
-#pragma omp parallel for schedule(dynamic, 1)
+  std::vector<std::int64_t> near;
+  std::vector<VloState> near_z;
+  std::vector<double> near_energies;
   for (std::int64_t i = 0; i < n; ++i) {
-    if (stop && stop()) continue;
-    refined[i] = refine_fixed_point(settings_of(i), energies[i], starts[i], newton, walkers);
-    if (refined[i].converged && near_bifurcation(refined[i])) {
-      const FixedPoint finer = refine_fixed_point(settings_of(i), energies[i], refined[i].z, polish, walkers);
-      // Where P's own rounding keeps the residual above the polish tolerance, the first stays.
-      if (finer.converged) refined[i] = finer;
-    }
+    if (!refined[i].converged || !near_bifurcation(refined[i])) continue;
+    near.push_back(i);
+    near_z.push_back(refined[i].z);
+    near_energies.push_back(energies[i]);
+  }
+  const std::vector<FixedPoint> finer = detail::refine_all(
+      near_z, near_energies, [&](std::int64_t k) { return settings_of(near[k]); }, polish, walkers, stop);
+  for (std::size_t k = 0; k < near.size(); ++k) {
+    // Where P's own rounding keeps the residual above the polish tolerance, the first stays.
+    if (finer[k].converged) refined[near[k]] = finer[k];
   }
   // Candidates in order of certainty (then of their start), the gaits given first of all.
   std::vector<const FixedPoint*> points;
@@ -237,11 +378,20 @@ std::vector<FixedPoint> fixed_points_at(const WalkSettings& settings, double ene
   // strides both complete, each narrowed by Illinois on g while its strides keep completing.
   const int n = search.symmetric_samples;
   std::vector<double> ys(n);
+  std::vector<VloState> zs(n);
   std::vector<Stride> ps(n);
-#pragma omp parallel for schedule(dynamic, 4)
   for (int i = 0; i < n; ++i) {
     ys[i] = low + (i + 0.5) * (l0 - low) / n;
-    if (!(stop && stop())) ps[i] = stride(settings, energy, {ys[i], 0.0}, walkers);
+    zs[i] = {ys[i], 0.0};
+  }
+  // In chunks of a few lockstep batches, so that both threads and lanes have work.
+  const int chunk = 4 * kLanes;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int first = 0; first < n; first += chunk) {
+    if (stop && stop()) continue;
+    const auto count = static_cast<std::size_t>(std::min(chunk, n - first));
+    strides(settings, energy, std::span<const VloState>(zs).subspan(first, count),
+            std::span<Stride>(ps).subspan(first, count), walkers);
   }
   for (int i = 0; i + 1 < n; ++i) {
     if (ps[i].status != Status::ok || ps[i + 1].status != Status::ok) continue;

@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include <slipwalk/detail/lanes.hpp>
 #include <slipwalk/guards.hpp>
@@ -55,18 +56,22 @@ struct LaneUse {
   std::int64_t lane_steps = 0;
 };
 
-/// Runs jobs, each a struct with a `Walker walker` and an `observer` for it, L lanes at a time.
-/// Walkers may differ in their model, angle, energy and start; they must share the rules, dt,
-/// max_stride_time and locate_events (a scan's runs of one kind do). Their observers must not
-/// have on_step (lanes take most steps without their walker).
+/// Runs jobs, each a struct with a `walker` (a BasicWalker: Walker, or one with a tangent) and an
+/// `observer` for it, L lanes at a time. Walkers may differ in their model, angle, energy and
+/// start; they must share the rules, dt, max_stride_time and locate_events (a scan's runs of one
+/// kind do), and a tangent's parameters. Their observers must not have on_step (lanes take most
+/// steps without their walker). A walker's tangent steps in its lane with the state.
 template <int L, class Job>
 class Lockstep {
  public:
   using Pack = typename detail::Lanes<L>::Pack;
   using Mask = typename detail::Lanes<L>::Mask;
+  using Tangent = typename decltype(std::declval<Job&>().walker)::TangentType;
+  static constexpr bool kTangent = Tangent::columns > 0;
 
   /// Takes jobs from `source(std::optional<Job>&)`, which emplaces one and returns true or
-  /// returns false when there are no more, runs each to its end and passes it to `sink(Job&)`.
+  /// returns false when it has none (idle lanes ask again after each event), runs each to its
+  /// end and passes it to `sink(Job&)`; returns once every lane is idle.
   template <class Source, class Sink>
   static LaneUse run(Source&& source, Sink&& sink) {
     Lockstep batch;
@@ -113,17 +118,23 @@ class Lockstep {
 
   /// Takes lane `lane`'s walker into the lane; the first one fixes what all lanes share.
   void load(int lane) {
-    const Walker& w = jobs_[lane]->walker;
+    const auto& w = jobs_[lane]->walker;
     const WalkSettings& s = w.settings();
     if (!configured_) {
       shared_ = s;
       clipping_ = w.clipping();
+      if constexpr (kTangent) tangent_ = Lanes(w.tangent().parameters());
       configured_ = true;
     } else if (s.rules != shared_.rules || s.dt != shared_.dt ||
                s.max_stride_time != shared_.max_stride_time || s.locate_events != shared_.locate_events) {
       throw std::logic_error(
           "Lockstep: walkers of one batch must share rules, dt, max_stride_time and "
           "locate_events");
+    }
+    if constexpr (kTangent) {
+      if (w.tangent().parameters() != tangent_.parameters())
+        throw std::logic_error("Lockstep: tangents of one batch must share their parameters");
+      tangent_.set_lane(lane, w.tangent().flow());
     }
     set(lane, w.mode(), w.flow());
     detail::set_lane(active_, lane, true);
@@ -133,7 +144,10 @@ class Lockstep {
   /// Gives lane `lane`'s flow back to its walker.
   void store(int lane) {
     const auto steps = static_cast<std::int64_t>(detail::lane(steps_, lane));
-    jobs_[lane]->walker.resume(flow_of(lane), steps);
+    if constexpr (kTangent)
+      jobs_[lane]->walker.resume(flow_of(lane), steps, tangent_.lane(lane));
+    else
+      jobs_[lane]->walker.resume(flow_of(lane), steps);
     use_.lane_steps += steps;
     detail::set_lane(steps_, lane, 0.0);
   }
@@ -171,8 +185,12 @@ class Lockstep {
     StepCheck<Mask> check;
     Mask handover;
     for (;;) {
-      end = rk4_step(derivative, flow.s, flow.f, dt);
-      e = evaluate(end, mode.contacts, mode.model, clipping);
+      if constexpr (kTangent) {
+        end = tangent_.step(flow.s, flow.f, dt, mode, clipping, e);
+      } else {
+        end = rk4_step(derivative, flow.s, flow.f, dt);
+        e = evaluate(end, mode.contacts, mode.model, clipping);
+      }
       check = check_step_end(flow, mode, end, e, rules, dt, max_stride_time);
       handover = active && (check.any || check.timeout);
       ++pack_steps;
@@ -180,6 +198,7 @@ class Lockstep {
       // No lane hands over: every active lane accepts, by a mask known before the step, so the
       // next step does not wait for this one's guards.
       accept_step(flow, mode, end, e, active, check.armed, dt);
+      if constexpr (kTangent) tangent_.accept();
       steps = detail::select(active, steps + 1.0, steps);
     }
     const Mask accept = active && !handover;
@@ -188,9 +207,15 @@ class Lockstep {
     steps_ = detail::select(accept, steps + 1.0, steps);
     use_.pack_steps += pack_steps;
 
+    // The lanes that hand over give their walkers the flow before the step (and the tangent with
+    // the step's pending end), then the others' tangents take the step; loading a lane after
+    // that overwrites it.
+    for (int lane = 0; lane < L; ++lane) {
+      if (detail::lane(handover, lane)) store(lane);
+    }
+    if constexpr (kTangent) tangent_.accept();
     for (int lane = 0; lane < L; ++lane) {
       if (!detail::lane(handover, lane)) continue;
-      store(lane);
       Job& job = *jobs_[lane];
       const Evaluation<> lane_e{detail::lane(e.derivative, lane), detail::lane(e.lead_length, lane),
                                 detail::lane(e.trail_length, lane)};
@@ -200,6 +225,13 @@ class Lockstep {
       } else {
         sink(job);
         refill(lane, source, sink);
+      }
+    }
+    // A source may have work again that it had not when a lane went idle (a job that follows
+    // from another's result): idle lanes ask again.
+    if (!detail::all_of(active_)) {
+      for (int lane = 0; lane < L; ++lane) {
+        if (!detail::lane(active_, lane)) refill(lane, source, sink);
       }
     }
   }
@@ -214,6 +246,8 @@ class Lockstep {
   Flow<Pack, Mask> flow_{};
   Mask active_{};
   Pack steps_{}; ///< each lane's steps since its walker last had its flow (exact in a double)
+  using Lanes = typename Tangent::template OfLanes<Pack>;
+  Lanes tangent_{}; ///< the lanes' tangents (none for walkers without)
   LaneUse use_;
 };
 

@@ -24,6 +24,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string_view>
 #include <type_traits>
 
@@ -88,30 +89,27 @@ struct MapJob {
 };
 } // namespace detail
 
-/// P at each of `zs`: RK4 walkers in one lockstep batch, other walkers one after the other.
-template <std::size_t N, class Walkers = Rk4Walkers>
-std::array<Stride, N> strides(const WalkSettings& settings, double energy, const std::array<VloState, N>& zs,
-                              const Walkers& walkers = {}) {
-  std::array<Stride, N> out{};
+/// P at each of `zs`, into `out` (as many): RK4 walkers in one lockstep batch, other walkers one
+/// after the other.
+template <class Walkers = Rk4Walkers>
+void strides(const WalkSettings& settings, double energy, std::span<const VloState> zs, std::span<Stride> out,
+             const Walkers& walkers = {}) {
   if constexpr (std::is_same_v<Walkers, Rk4Walkers>) {
     WalkSettings one = settings;
     one.goal = {1, 0};
     std::size_t next = 0;
     Lockstep<kLanes, detail::MapJob>::run(
         [&](std::optional<detail::MapJob>& job) {
-          if (next == N) return false;
+          if (next == zs.size()) return false;
+          out[next] = {};
           job.emplace(detail::MapJob{Walker(one, energy, zs[next]), detail::NextVlo{&out[next]}});
           ++next;
           return true;
         },
-        [&](detail::MapJob& job) {
-          const std::size_t i = static_cast<std::size_t>(job.observer.out - out.data());
-          out[i].status = job.walker.status();
-        });
+        [&](detail::MapJob& job) { job.observer.out->status = job.walker.status(); });
   } else {
-    for (std::size_t i = 0; i < N; ++i) out[i] = stride(settings, energy, zs[i], walkers);
+    for (std::size_t i = 0; i < zs.size(); ++i) out[i] = stride(settings, energy, zs[i], walkers);
   }
-  return out;
 }
 
 /// dP/dz at z by central differences with step h (in m for y, m/s for vy); `ok` is false where
@@ -122,7 +120,8 @@ StrideJacobian stride_jacobian(const WalkSettings& settings, double energy, VloS
   StrideJacobian j;
   const std::array<VloState, 4> stencil{VloState{z.y + h, z.vy}, VloState{z.y - h, z.vy},
                                         VloState{z.y, z.vy + h}, VloState{z.y, z.vy - h}};
-  const std::array<Stride, 4> p = strides(settings, energy, stencil, walkers);
+  std::array<Stride, 4> p;
+  strides(settings, energy, std::span<const VloState>(stencil), std::span<Stride>(p), walkers);
   for (const Stride& s : p) {
     if (s.status != Status::ok) return j;
   }
@@ -167,31 +166,54 @@ struct StrideDerivatives {
 
 namespace detail {
 
+/// Records a stride of a walker with a tangent in `parameters`: P(z), and its derivatives read
+/// at the VLO.
+template <int P>
+struct AtVlo {
+  StrideDerivatives* out;
+  const std::array<Parameter, P>* parameters;
+  void on_event(const BasicWalker<Sensitivity<P>>& w, const Event& e) {
+    NextVlo{&out->stride}.on_event(w, e);
+    if (e.kind != EventKind::vlo) return;
+    const typename Sensitivity<P>::Matrix d = w.tangent().state();
+    out->dz << d(1, 0), d(1, 1), d(3, 0), d(3, 1);
+    for (int j = 0; j < P; ++j) out->dp.col(index_of((*parameters)[j])) << d(1, 2 + j), d(3, 2 + j);
+  }
+};
+
+/// A walker of one stride with its tangent, and what it records: a lockstep job. Not copied:
+/// its observer points into it.
+template <int P>
+struct VariationalJob {
+  BasicWalker<Sensitivity<P>> walker;
+  StrideDerivatives result;
+  AtVlo<P> observer;
+
+  VariationalJob(const WalkSettings& settings, double energy, VloState z,
+                 const std::array<Parameter, P>& parameters)
+      : walker(one_stride(settings), energy, z, Sensitivity<P>(parameters)), observer{&result, &parameters} {}
+  VariationalJob(const VariationalJob&) = delete;
+  VariationalJob& operator=(const VariationalJob&) = delete;
+
+  /// Once the walker has ended: the stride with its derivatives.
+  const StrideDerivatives& finish() {
+    result.stride.status = walker.status();
+    result.ok = walker.status() == Status::ok;
+    return result;
+  }
+  static WalkSettings one_stride(WalkSettings s) {
+    s.goal = {1, 0};
+    return s;
+  }
+};
+
 /// One stride of a walker with the tangent in `parameters`, its derivatives read at the VLO.
 template <int P>
 StrideDerivatives variational_stride(const WalkSettings& settings, double energy, VloState z,
                                      const std::array<Parameter, P>& parameters) {
-  using Tangent = Sensitivity<P>;
-  struct AtVlo {
-    StrideDerivatives* out;
-    NextVlo stride{&out->stride};
-    void on_event(const BasicWalker<Tangent>& w, const Event& e) {
-      stride.on_event(w, e);
-      if (e.kind != EventKind::vlo) return;
-      const typename Tangent::Matrix& d = w.tangent().state();
-      out->dz << d(1, 0), d(1, 1), d(3, 0), d(3, 1);
-      for (int j = 0; j < P; ++j) out->dp.col(index_of(parameters[j])) << d(1, 2 + j), d(3, 2 + j);
-    }
-    const std::array<Parameter, P>& parameters;
-  };
-  WalkSettings one = settings;
-  one.goal = {1, 0};
-  StrideDerivatives d;
-  AtVlo observer{&d, NextVlo{&d.stride}, parameters};
-  BasicWalker<Tangent> walker(one, energy, z, Tangent(parameters));
-  d.stride.status = walker.run(observer);
-  d.ok = d.stride.status == Status::ok;
-  return d;
+  VariationalJob<P> job(settings, energy, z, parameters);
+  job.walker.run(job.observer);
+  return job.finish();
 }
 
 } // namespace detail
@@ -320,83 +342,182 @@ inline double residual_of(const Stride& p, VloState z) {
 /// so asymmetric gaits (vy* != 0) are found as well as symmetric ones. With the variational
 /// Jacobian each stride tried brings its own Jacobian; with differences, each iteration costs
 /// four strides more.
+///
+/// The method as a sequence of requests, so that one driver can compute them one at a time
+/// (refine_fixed_point) and another the strides of many runs in lockstep lanes
+/// (fixed_points.hpp): need() says what the run waits for at point(), the matching take_*
+/// hands it over, until need() is none and result() holds the fixed point.
+class NewtonRun {
+ public:
+  enum class Need : std::int8_t {
+    stride,      ///< P at point(), with dP/dz where the Jacobian is variational
+    jacobian,    ///< differences: dP/dz at point() (stride_jacobian)
+    derivatives, ///< differences, at the end: the extrapolated dP/dz at point() (stride_derivatives)
+    none,        ///< done
+  };
+
+  NewtonRun(const WalkSettings& settings, double energy, VloState start, const NewtonOptions& options,
+            bool variational)
+      : options_(options), variational_(variational), z_(start), trial_(start) {
+    fp_.energy = energy;
+    fp_.alpha = settings.touchdown_angle;
+    model_ = settings.model;
+  }
+
+  Need need() const { return need_; }
+  VloState point() const { return need_ == Need::stride ? trial_ : z_; }
+
+  /// Which Newton step the trials belong to (0 for the start's own stride), and how often the
+  /// step was halved for the trial at point().
+  int generation() const { return generation_; }
+  int halving() const { return halving_; }
+  /// The trial point k halvings past point(), which the run asks for next should the trials
+  /// before it fail, bit for bit: what another lane may compute ahead (none for the start).
+  std::optional<VloState> lookahead(int k) const {
+    if (need_ != Need::stride || generation_ == 0 || halving_ + k >= kHalvings) return std::nullopt;
+    Eigen::Vector2d step = step_;
+    for (int i = 0; i < k; ++i) step *= 0.5;
+    return VloState{z_.y + step(0), z_.vy + step(1)};
+  }
+  static constexpr int kHalvings = 12; ///< trials of a step before the run gives up
+
+  void take_stride(const StrideDerivatives& q) {
+    if (!started_) { // the start's own stride
+      started_ = true;
+      fp_.status = q.stride.status;
+      if (q.stride.status != Status::ok) return stop();
+      at_ = q;
+      residual_ = detail::residual_of(q.stride, z_);
+      return begin_iteration();
+    }
+    if (q.stride.status == Status::ok) {
+      const double r = detail::residual_of(q.stride, trial_);
+      if (r < residual_) {
+        z_ = trial_;
+        at_ = q;
+        residual_ = r;
+        ++iteration_;
+        return begin_iteration();
+      }
+    }
+    step_ *= 0.5;
+    if (++halving_ == kHalvings) return end();
+    trial_ = {z_.y + step_(0), z_.vy + step_(1)};
+  }
+
+  void take_jacobian(const StrideJacobian& j) {
+    if (!j.ok) return stop();
+    plan_step(j.matrix);
+  }
+
+  void take_derivatives(const StrideDerivatives& d) {
+    if (!d.ok) return stop();
+    complete(d.dz);
+  }
+
+  const FixedPoint& result() const { return fp_; }
+
+ private:
+  void stop() { need_ = Need::none; }
+
+  void begin_iteration() {
+    if (residual_ < options_.tolerance || iteration_ >= options_.max_iterations) return end();
+    if (variational_) return plan_step(at_.dz);
+    need_ = Need::jacobian;
+  }
+
+  void plan_step(const Eigen::Matrix2d& jacobian) {
+    const Eigen::Matrix2d a = jacobian - Eigen::Matrix2d::Identity();
+    const Eigen::Vector2d f(at_.stride.next.y - z_.y, at_.stride.next.vy - z_.vy);
+    if (std::fabs(a.determinant()) < 1e-14) return stop(); // an eigenvalue at 1: no isolated gait
+    step_ = -a.partialPivLu().solve(f);
+    const double largest = step_.cwiseAbs().maxCoeff();
+    if (largest > options_.max_step) step_ *= options_.max_step / largest;
+    halving_ = 0;
+    ++generation_;
+    trial_ = {z_.y + step_(0), z_.vy + step_(1)};
+    need_ = Need::stride;
+  }
+
+  /// No further iteration: converged, out of iterations, or no trial step helped.
+  void end() {
+    fp_.iterations = iteration_;
+    fp_.residual = residual_;
+    fp_.z = z_;
+    if (residual_ >= options_.tolerance) return stop();
+    // With differences, the Jacobian the eigenvalues come from is Richardson-extrapolated from
+    // steps h and h/2, which cancels the central differences' h^2 error. It matters where the
+    // map curves sharply: at a gait whose VLO lies a fraction of a millimetre above the touchdown
+    // height, h = 1e-5 and 1e-6 alone give eigenvalues 8e-4 apart, extrapolated 4e-7.
+    if (variational_) return complete(at_.dz);
+    need_ = Need::derivatives;
+  }
+
+  void complete(const Eigen::Matrix2d& jacobian) {
+    need_ = Need::none;
+    fp_.jacobian = jacobian;
+    fp_.eig = eigenpairs(jacobian);
+    if (!fp_.eig.ok) return;
+    const Stride& p = at_.stride;
+    fp_.converged = true;
+    fp_.status = Status::ok;
+    fp_.stable = fp_.eig.max_modulus < 1.0;
+    fp_.step_length = p.step_length;
+    fp_.step_time = p.step_time;
+    fp_.speed = p.step_length / p.step_time;
+    fp_.vx = std::sqrt(vlo_horizontal_speed_squared(model_, fp_.energy, z_.y, z_.vy));
+  }
+
+  NewtonOptions options_;
+  bool variational_;
+  ModelParameters model_;
+  FixedPoint fp_;
+  Need need_ = Need::stride;
+  bool started_ = false;
+  VloState z_;           ///< the current point
+  VloState trial_;       ///< the point being tried
+  StrideDerivatives at_; ///< P (and dP/dz) at z_
+  double residual_ = 0.0;
+  int iteration_ = 0;
+  int generation_ = 0;
+  int halving_ = 0;
+  Eigen::Vector2d step_ = Eigen::Vector2d::Zero();
+};
+
+/// Whether refine_fixed_point takes its Jacobian from the variational equations.
+template <class Walkers>
+constexpr bool variational_newton(const NewtonOptions& options) {
+  return std::is_same_v<Walkers, Rk4Walkers> && options.jacobian == JacobianMethod::variational;
+}
+
+/// Newton's method (NewtonRun) from `start`, its strides one at a time.
 template <class Walkers = Rk4Walkers>
 FixedPoint refine_fixed_point(const WalkSettings& settings, double energy, VloState start,
                               const NewtonOptions& options = {}, const Walkers& walkers = {}) {
-  const bool variational =
-      std::is_same_v<Walkers, Rk4Walkers> && options.jacobian == JacobianMethod::variational;
-  // P at z, with its Jacobian where it comes with the stride.
-  const auto map = [&](VloState z) {
-    if (variational) return stride_derivatives(settings, energy, z, {}, {}, walkers);
-    StrideDerivatives d;
-    d.stride = stride(settings, energy, z, walkers);
-    return d;
-  };
-  FixedPoint fp;
-  fp.energy = energy;
-  fp.alpha = settings.touchdown_angle;
-  VloState z = start;
-  StrideDerivatives at = map(z);
-  fp.status = at.stride.status;
-  if (at.stride.status != Status::ok) return fp;
-  double residual = detail::residual_of(at.stride, z);
-  int iteration = 0;
-  for (; residual >= options.tolerance && iteration < options.max_iterations; ++iteration) {
-    Eigen::Matrix2d jacobian = at.dz;
-    if (!variational) {
-      const StrideJacobian j = stride_jacobian(settings, energy, z, options.difference_step, walkers);
-      if (!j.ok) return fp;
-      jacobian = j.matrix;
-    }
-    const Eigen::Matrix2d a = jacobian - Eigen::Matrix2d::Identity();
-    const Eigen::Vector2d f(at.stride.next.y - z.y, at.stride.next.vy - z.vy);
-    if (std::fabs(a.determinant()) < 1e-14) return fp; // an eigenvalue at 1: no isolated gait
-    Eigen::Vector2d step = -a.partialPivLu().solve(f);
-    const double largest = step.cwiseAbs().maxCoeff();
-    if (largest > options.max_step) step *= options.max_step / largest;
-    bool accepted = false;
-    for (int halving = 0; halving < 12 && !accepted; ++halving, step *= 0.5) {
-      const VloState trial{z.y + step(0), z.vy + step(1)};
-      const StrideDerivatives q = map(trial);
-      if (q.stride.status != Status::ok) continue;
-      const double r = detail::residual_of(q.stride, trial);
-      if (r < residual) {
-        z = trial;
-        at = q;
-        residual = r;
-        accepted = true;
+  const bool variational = variational_newton<Walkers>(options);
+  NewtonRun run(settings, energy, start, options, variational);
+  for (;;) {
+    const VloState z = run.point();
+    switch (run.need()) {
+    case NewtonRun::Need::stride:
+      if (variational) {
+        run.take_stride(stride_derivatives(settings, energy, z, {}, {}, walkers));
+      } else {
+        StrideDerivatives d;
+        d.stride = stride(settings, energy, z, walkers);
+        run.take_stride(d);
       }
+      break;
+    case NewtonRun::Need::jacobian:
+      run.take_jacobian(stride_jacobian(settings, energy, z, options.difference_step, walkers));
+      break;
+    case NewtonRun::Need::derivatives:
+      run.take_derivatives(stride_derivatives(
+          settings, energy, z, {}, {JacobianMethod::differences, options.difference_step}, walkers));
+      break;
+    case NewtonRun::Need::none: return run.result();
     }
-    if (!accepted) break;
   }
-  const Stride& p = at.stride;
-  fp.iterations = iteration;
-  fp.residual = residual;
-  fp.z = z;
-  if (residual >= options.tolerance) return fp;
-
-  // With differences, the Jacobian the eigenvalues come from is Richardson-extrapolated from
-  // steps h and h/2, which cancels the central differences' h^2 error. It matters where the map
-  // curves sharply: at a gait whose VLO lies a fraction of a millimetre above the touchdown
-  // height, h = 1e-5 and 1e-6 alone give eigenvalues 8e-4 apart, extrapolated 4e-7.
-  if (variational) {
-    fp.jacobian = at.dz;
-  } else {
-    const StrideDerivatives d = stride_derivatives(
-        settings, energy, z, {}, {JacobianMethod::differences, options.difference_step}, walkers);
-    if (!d.ok) return fp;
-    fp.jacobian = d.dz;
-  }
-  fp.eig = eigenpairs(fp.jacobian);
-  if (!fp.eig.ok) return fp;
-  fp.converged = true;
-  fp.status = Status::ok;
-  fp.stable = fp.eig.max_modulus < 1.0;
-  fp.step_length = p.step_length;
-  fp.step_time = p.step_time;
-  fp.speed = p.step_length / p.step_time;
-  fp.vx = std::sqrt(vlo_horizontal_speed_squared(settings.model, energy, z.y, z.vy));
-  return fp;
 }
 
 } // namespace slipwalk

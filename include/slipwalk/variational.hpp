@@ -25,11 +25,17 @@
 ///
 /// D is the derivative of the numerical map to within the error of the interpolated event
 /// time (RK4's local error): the tests check it against central differences of the map.
+///
+/// The steps between events are templates on the number type, like the state's (model.hpp): a
+/// Sensitivity of packs is the tangent of a lockstep batch's lanes (lockstep.hpp), each lane's
+/// bit for bit the one walker's. Events (cross, reset) and the start are the single walker's.
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 
+#include <slipwalk/detail/lanes.hpp>
 #include <slipwalk/guards.hpp>
 #include <slipwalk/model.hpp>
 #include <slipwalk/parameters.hpp>
@@ -38,13 +44,91 @@
 
 namespace slipwalk {
 
-/// The tangent of a walker with respect to (y0, vy0) and the P parameters `parameters`.
-template <int P>
+/// A row of the tangent, one state component's derivatives with respect to the C columns q, for
+/// a walker (T = double) or a pack of lanes: element by element, in the order of Eigen's row.
+template <class T, int C>
+struct TangentRow {
+  std::array<T, C> v{};
+
+  SLIPWALK_INLINE T& operator()(int j) { return v[static_cast<std::size_t>(j)]; }
+  SLIPWALK_INLINE const T& operator()(int j) const { return v[static_cast<std::size_t>(j)]; }
+
+  SLIPWALK_INLINE friend TangentRow operator+(const TangentRow& a, const TangentRow& b) {
+    TangentRow r;
+    for (int j = 0; j < C; ++j) r(j) = a(j) + b(j);
+    return r;
+  }
+  SLIPWALK_INLINE friend TangentRow operator-(const TangentRow& a, const TangentRow& b) {
+    TangentRow r;
+    for (int j = 0; j < C; ++j) r(j) = a(j) - b(j);
+    return r;
+  }
+  SLIPWALK_INLINE friend TangentRow operator*(const T& c, const TangentRow& a) {
+    TangentRow r;
+    for (int j = 0; j < C; ++j) r(j) = c * a(j);
+    return r;
+  }
+  SLIPWALK_INLINE TangentRow& operator+=(const TangentRow& b) { return *this = *this + b; }
+};
+
+namespace detail {
+/// a where m, else b, element by element.
+template <class M, class T, int C>
+SLIPWALK_INLINE TangentRow<T, C> select(const M& m, const TangentRow<T, C>& a, const TangentRow<T, C>& b) {
+  TangentRow<T, C> r;
+  for (int j = 0; j < C; ++j) r(j) = select(m, a(j), b(j));
+  return r;
+}
+} // namespace detail
+
+/// A leg's part of da/dq at one state, a = per_length (x - x_toe, y) differentiated.
+template <int P, class T = double>
+struct LegTerms {
+  typename detail::MaskOf<T>::type on; ///< in contact and pulling (a clipped slack leg has no force)
+  T h_xx;                              ///< H [1/s^2]
+  T minus_h_xy;                        ///< -H_xy = c (x - x_toe) y [1/s^2]
+  T h_yy;
+  T dx;                          ///< x - x_toe [m]
+  T y;                           ///< [m]
+  std::array<T, P> per_length_p; ///< d(per_length)/dp_j
+};
+
+template <int P, class T = double>
+struct LegsTerms {
+  LegTerms<P, T> lead;
+  LegTerms<P, T> trail;
+};
+
+/// The part of a tangent that changes at every step: what a lockstep lane takes from its walker
+/// and gives back (T = double), or the lanes' together (a pack; `start` is then the lanes').
+template <int P, class T = double>
+struct TangentFlow {
+  using Row = TangentRow<T, 2 + P>;
+  std::array<Row, 4> d{};                         ///< the rows of D: d(x, y, vx, vy)/dq
+  std::array<Row, 4> pending{};                   ///< D at the end of the last step, until accepted
+  Row lead{};                                     ///< d x_lead / dq
+  Row trail{};                                    ///< d x_trail / dq
+  std::array<LegsTerms<P, T>, 2> legs{};          ///< at the next step's start and at the last step's end
+  int start = 0;                                  ///< which of legs is the start's
+  typename detail::MaskOf<T>::type start_known{}; ///< the start's legs are of the current state and contacts
+};
+
+/// The tangent of a walker (T = double) or of a lockstep batch's lanes (T a pack) with respect
+/// to (y0, vy0) and the P parameters `parameters`.
+template <int P, class T = double>
 class Sensitivity {
+  using M = typename detail::MaskOf<T>::type;
+  using Legs = LegsTerms<P, T>;
+
  public:
   static constexpr int columns = 2 + P;
+  using Row = TangentRow<T, columns>;
   using Matrix = Eigen::Matrix<double, 4, columns>;
-  using Row = Eigen::Matrix<double, 1, columns>;
+  /// One walker's tangent flow, as a lane takes and gives it.
+  using Lane = TangentFlow<P>;
+  /// The same tangent over a pack of lanes.
+  template <class U>
+  using OfLanes = Sensitivity<P, U>;
 
   Sensitivity() = default;
   explicit Sensitivity(const std::array<Parameter, P>& parameters) : parameters_(parameters) {}
@@ -52,27 +136,62 @@ class Sensitivity {
   /// d(x, y, vx, vy)/dq, columns (y0, vy0, parameters...).
   Matrix state() const {
     Matrix m;
-    for (int i = 0; i < 4; ++i) m.row(i) = d_[static_cast<std::size_t>(i)];
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < columns; ++j) m(i, j) = d(i)(j);
+    }
     return m;
   }
   const std::array<Parameter, P>& parameters() const { return parameters_; }
 
+  /// The flow, to hand to a lane, and taking it back.
+  const Lane& flow() const { return flow_; }
+  void resume(const Lane& flow) { flow_ = flow; }
+
+  /// A pack's lane i, as the walker's flow (the start's legs first).
+  Lane lane(int i) const {
+    Lane out;
+    const auto rows = [&](auto& to, const auto& from) {
+      for (std::size_t r = 0; r < to.size(); ++r) to[r] = lane_of(from[r], i);
+    };
+    rows(out.d, flow_.d);
+    rows(out.pending, flow_.pending);
+    out.lead = lane_of(flow_.lead, i);
+    out.trail = lane_of(flow_.trail, i);
+    out.legs[0] = lane_of(flow_.legs[static_cast<std::size_t>(flow_.start)], i);
+    out.legs[1] = lane_of(flow_.legs[static_cast<std::size_t>(1 - flow_.start)], i);
+    out.start = 0;
+    out.start_known = detail::lane(flow_.start_known, i);
+    return out;
+  }
+
+  /// Sets a pack's lane i from a walker's flow.
+  void set_lane(int i, const Lane& in) {
+    for (std::size_t r = 0; r < 4; ++r) {
+      set_lane_of(flow_.d[r], i, in.d[r]);
+      set_lane_of(flow_.pending[r], i, in.pending[r]);
+    }
+    set_lane_of(flow_.lead, i, in.lead);
+    set_lane_of(flow_.trail, i, in.trail);
+    set_lane_of(flow_.legs[static_cast<std::size_t>(flow_.start)], i,
+                in.legs[static_cast<std::size_t>(in.start)]);
+    set_lane_of(flow_.legs[static_cast<std::size_t>(1 - flow_.start)], i,
+                in.legs[static_cast<std::size_t>(1 - in.start)]);
+    detail::set_lane(flow_.start_known, i, in.start_known);
+  }
+
   /// At the start `s0` of a run at (settings, energy) from `start`.
   void begin(const WalkSettings& settings, double energy, VloState start, const State<>& s0) {
     const ModelParameters& p = settings.model;
-    for (Row& r : d_) r.setZero();
-    lead_.setZero();
-    trail_.setZero();
-    start_known_ = false;
-    d_[1](0) = 1.0;
-    d_[3](1) = 1.0;
+    flow_ = Lane{};
+    d(1)(0) = 1.0;
+    d(3)(1) = 1.0;
     if (!(s0.vx > 0.0)) return; // no start, or a degenerate one: nothing moves with q
     // vx0^2 = 2 (E - V) / m - vy0^2 with V = m g y0 + k (l0 - y0)^2 / 2 where y0 < l0.
     const double compression = std::max(p.leg_length - start.y, 0.0);
     const double per_vx = 1.0 / s0.vx;
     const double dv_dy = (p.mass * p.gravity - p.stiffness * compression) / p.mass; // dV/dy0 / m
-    d_[2](0) = -dv_dy * per_vx;
-    d_[2](1) = -start.vy * per_vx;
+    d(2)(0) = -dv_dy * per_vx;
+    d(2)(1) = -start.vy * per_vx;
     const double potential = vlo_potential(p, start.y);
     for (int j = 0; j < P; ++j) {
       double dv2 = 0.0; // d(vx0^2)/dp
@@ -86,7 +205,7 @@ class Sensitivity {
       case Parameter::gravity: dv2 = -2.0 * start.y; break;
       case Parameter::alpha: break;
       }
-      d_[2](2 + j) = 0.5 * dv2 * per_vx;
+      d(2)(2 + j) = 0.5 * dv2 * per_vx;
     }
   }
 
@@ -99,50 +218,57 @@ class Sensitivity {
   /// last accepted step's end. Its stages are written out, not RK4 applied to a 4 x columns
   /// matrix: the field's position rows are the velocity rows (identity blocks), so only the
   /// velocity rows' rates need the legs' H.
-  State<> step(const State<>& s, const State<>& f, double h, const Mode<>& mode, Clipping clip,
-               Evaluation<>& at_end) {
+  SLIPWALK_INLINE State<T> step(const State<T>& s, const State<T>& f, double h, const Mode<T, M>& mode,
+                                Clipping clip, Evaluation<T>& at_end) {
     // k/m / l0^2, the factor of H's u u^T term per (l0/l)^3.
-    const double c0 = mode.model.stiffness_per_mass / (mode.model.rest_length * mode.model.rest_length);
-    const auto evaluate_at = [&](const State<>& x, Legs& legs) SLIPWALK_INLINE_LAMBDA {
-      legs.lead.on = false;
-      legs.trail.on = false;
-      return evaluate(x, mode.contacts, mode.model, clip, [&](Leg leg, const LegPull<double>& pull) {
-        const bool lead = leg == Leg::lead;
-        set_leg_terms(lead ? legs.lead : legs.trail, x,
-                      lead ? mode.contacts.lead_toe : mode.contacts.trail_toe, pull,
-                      lead ? clip.lead : clip.trail, c0, mode.model);
-      });
+    const T c0 = mode.model.stiffness_per_mass / (mode.model.rest_length * mode.model.rest_length);
+    const auto evaluate_at = [&](const State<T>& x, Legs& legs) SLIPWALK_INLINE_LAMBDA {
+      legs.lead.on = M(false);
+      legs.trail.on = M(false);
+      return evaluate(
+          x, mode.contacts, mode.model, clip, [&](Leg leg, const LegPull<T>& pull) SLIPWALK_INLINE_LAMBDA {
+            if (leg == Leg::lead) {
+              set_leg_terms(legs.lead, x, mode.contacts.lead_toe, pull, M(true), clip.lead, c0, mode.model);
+            } else {
+              set_leg_terms(legs.trail, x, mode.contacts.trail_toe, pull, mode.contacts.double_support,
+                            clip.trail, c0, mode.model);
+            }
+          });
     };
-    Legs& start = legs_[start_index_];
-    if (!start_known_) evaluate_at(s, start); // after an event: the new contacts' legs at s
+    Legs& start = flow_.legs[static_cast<std::size_t>(flow_.start)];
+    if (!detail::all_of(flow_.start_known)) { // after an event: the new contacts' legs at s
+      Legs fresh{};
+      evaluate_at(s, fresh);
+      start = select_legs(flow_.start_known, start, fresh);
+    }
 
     // The tangent's rows: positions X, Y and velocities U, W at each stage; ku, kw the rates of
     // the velocity rows (those of the position rows are the stage's U, W).
     const double half = 0.5 * h;
-    const Row& x0 = d_[0];
-    const Row& y0 = d_[1];
-    const Row& u0 = d_[2];
-    const Row& w0 = d_[3];
+    const Row& x0 = d(0);
+    const Row& y0 = d(1);
+    const Row& u0 = d(2);
+    const Row& w0 = d(3);
     Row ku1;
     Row kw1;
-    rate(start, x0, y0, ku1, kw1);
+    rate(start, x0, y0, clip.lead, ku1, kw1);
     std::array<Row, 3> u; // at stages 2, 3, 4
     std::array<Row, 3> w;
     std::array<Row, 3> ku;
     std::array<Row, 3> kw;
-    Row xs = x0 + half * u0; // the positions at the stage being evaluated
-    Row ys = y0 + half * w0;
-    u[0] = u0 + half * ku1;
-    w[0] = w0 + half * kw1;
+    Row xs = x0 + T(half) * u0; // the positions at the stage being evaluated
+    Row ys = y0 + T(half) * w0;
+    u[0] = u0 + T(half) * ku1;
+    w[0] = w0 + T(half) * kw1;
     std::size_t stage = 0;
-    const State<> end = rk4_step(
-        [&](const State<>& x) SLIPWALK_INLINE_LAMBDA {
+    const State<T> end = rk4_step(
+        [&](const State<T>& x) SLIPWALK_INLINE_LAMBDA {
           Legs legs;
-          const Evaluation<> e = evaluate_at(x, legs);
+          const Evaluation<T> e = evaluate_at(x, legs);
           const std::size_t i = stage++;
-          rate(legs, xs, ys, ku[i], kw[i]);
+          rate(legs, xs, ys, clip.lead, ku[i], kw[i]);
           if (i < 2) { // the next stage's rows, as rk4_step moves the state: by h/2, then h
-            const double a = i == 0 ? half : h;
+            const T a(i == 0 ? half : h);
             xs = x0 + a * u[i];
             ys = y0 + a * w[i];
             u[i + 1] = u0 + a * ku[i];
@@ -151,90 +277,79 @@ class Sensitivity {
           return e.derivative;
         },
         s, f, h);
-    const std::size_t next = 1 - start_index_;
-    at_end = evaluate_at(end, legs_[next]);
+    at_end = evaluate_at(end, flow_.legs[static_cast<std::size_t>(1 - flow_.start)]);
     // RK4's combination, in rk4_step's order of operations.
-    const double sixth = h / 6.0;
-    pending_[0] = x0 + sixth * (u0 + 2.0 * u[0] + 2.0 * u[1] + u[2]);
-    pending_[1] = y0 + sixth * (w0 + 2.0 * w[0] + 2.0 * w[1] + w[2]);
-    pending_[2] = u0 + sixth * (ku1 + 2.0 * ku[0] + 2.0 * ku[1] + ku[2]);
-    pending_[3] = w0 + sixth * (kw1 + 2.0 * kw[0] + 2.0 * kw[1] + kw[2]);
+    const T sixth(h / 6.0);
+    const T two(2.0);
+    flow_.pending[0] = x0 + sixth * (u0 + two * u[0] + two * u[1] + u[2]);
+    flow_.pending[1] = y0 + sixth * (w0 + two * w[0] + two * w[1] + w[2]);
+    flow_.pending[2] = u0 + sixth * (ku1 + two * ku[0] + two * ku[1] + ku[2]);
+    flow_.pending[3] = w0 + sixth * (kw1 + two * kw[0] + two * kw[1] + kw[2]);
     return end;
   }
 
   /// Takes the pending end of the last step; the legs at its end are the next step's first
   /// stage's.
-  void accept() {
-    d_ = pending_;
-    start_index_ = 1 - start_index_;
-    start_known_ = true;
+  SLIPWALK_INLINE void accept() {
+    flow_.d = flow_.pending;
+    flow_.start = 1 - flow_.start;
+    flow_.start_known = M(true);
   }
 
   /// At an event whose guard has gradient `g` where the state's derivative (with the contacts
   /// before the reset) is `f`: D becomes the derivative of the state on the guard's surface.
   void cross(const GuardGradient& g, const State<>& f) {
-    Row along = g.state.x * d_[0] + g.state.y * d_[1] + g.state.vx * d_[2] + g.state.vy * d_[3] +
-                g.lead_toe * lead_ + g.trail_toe * trail_;
+    Row along = g.state.x * d(0) + g.state.y * d(1) + g.state.vx * d(2) + g.state.vy * d(3) +
+                g.lead_toe * flow_.lead + g.trail_toe * flow_.trail;
     for (int j = 0; j < P; ++j) {
       if (parameters_[j] == Parameter::leg_length) along(2 + j) += g.rest_length;
       if (parameters_[j] == Parameter::alpha) along(2 + j) += g.touchdown_angle;
     }
     const double rate = g.state.x * f.x + g.state.y * f.y + g.state.vx * f.vx + g.state.vy * f.vy;
-    const Row dtau = -along / rate;
-    d_[0] += f.x * dtau;
-    d_[1] += f.y * dtau;
-    d_[2] += f.vx * dtau;
-    d_[3] += f.vy * dtau;
-    start_known_ = false; // the reset that follows changes the contacts
+    Row dtau;
+    for (int j = 0; j < columns; ++j) dtau(j) = -along(j) / rate;
+    d(0) += f.x * dtau;
+    d(1) += f.y * dtau;
+    d(2) += f.vx * dtau;
+    d(3) += f.vy * dtau;
+    flow_.start_known = false; // the reset that follows changes the contacts
   }
 
   /// After the reset of transition r: at a touchdown the stance toe trails and the new toe lands
   /// at x + l0 cos(alpha).
   void reset(const GuardRule& r, const WalkSettings& settings) {
-    start_known_ = false;
+    flow_.start_known = false;
     if (r.event != EventKind::touchdown) return;
-    trail_ = lead_;
-    lead_ = d_[0];
+    flow_.trail = flow_.lead;
+    flow_.lead = d(0);
     for (int j = 0; j < P; ++j) {
       const double l0 = settings.model.leg_length;
       const double alpha = settings.touchdown_angle;
-      if (parameters_[j] == Parameter::leg_length) lead_(2 + j) += std::cos(alpha);
-      if (parameters_[j] == Parameter::alpha) lead_(2 + j) -= l0 * std::sin(alpha);
+      if (parameters_[j] == Parameter::leg_length) flow_.lead(2 + j) += std::cos(alpha);
+      if (parameters_[j] == Parameter::alpha) flow_.lead(2 + j) -= l0 * std::sin(alpha);
     }
   }
 
  private:
-  /// A leg's part of da/dq at one state, a = per_length (x - x_toe, y) differentiated; left
-  /// uninitialised (written at every evaluation) but for `on`.
-  struct LegTerms {
-    bool on;     ///< in contact and pulling (a clipped slack leg has no force, and none nearby)
-    double h_xx; ///< H [1/s^2]
-    double h_xy;
-    double h_yy;
-    double dx;                          ///< x - x_toe [m]
-    double y;                           ///< [m]
-    std::array<double, P> per_length_p; ///< d(per_length)/dp_j
-  };
-  struct Legs {
-    LegTerms lead;
-    LegTerms trail;
-  };
+  Row& d(int i) { return flow_.d[static_cast<std::size_t>(i)]; }
+  const Row& d(int i) const { return flow_.d[static_cast<std::size_t>(i)]; }
 
-  /// The terms `t` of a leg with its toe at `toe` pulling with `pull` at state s; c0 is
-  /// (k/m) / l0^2. Written in place: a copy of a struct just written field by field stalls on
-  /// its stores.
-  SLIPWALK_INLINE void set_leg_terms(LegTerms& t, const State<>& s, double toe, const LegPull<double>& pull,
-                                     bool clipped, double c0, const ModelConstants<>& m) const {
-    t.on = !(clipped && pull.ratio < 1.0);
-    if (!t.on) return;
+  /// The terms `t` of a leg in contact where `in_contact`, with its toe at `toe`, pulling with
+  /// `pull` at state s; c0 is (k/m) / l0^2. Written in place: a copy of a struct just written
+  /// field by field stalls on its stores. Computed in every lane; `on` says where they count.
+  SLIPWALK_INLINE void set_leg_terms(LegTerms<P, T>& t, const State<T>& s, const T& toe,
+                                     const LegPull<T>& pull, const M& in_contact, bool clipped, const T& c0,
+                                     const ModelConstants<T>& m) const {
+    t.on = in_contact && !(M(clipped) && pull.ratio < 1.0);
     t.dx = s.x - toe;
     t.y = s.y;
-    const double c = c0 * (pull.ratio * pull.ratio * pull.ratio);
-    t.h_xx = pull.per_length - c * t.dx * t.dx;
-    t.h_xy = -c * t.dx * s.y;
+    const T c = c0 * (pull.ratio * pull.ratio * pull.ratio);
+    const T c_dx = c * t.dx;
+    t.h_xx = pull.per_length - c_dx * t.dx;
+    t.minus_h_xy = c_dx * s.y;
     t.h_yy = pull.per_length - c * s.y * s.y;
     for (int j = 0; j < P; ++j) {
-      double per_length = 0.0;
+      T per_length(0.0);
       switch (parameters_[j]) {
       case Parameter::stiffness: per_length = pull.per_length / m.stiffness; break;
       case Parameter::mass: per_length = -pull.per_length / m.mass; break;
@@ -245,44 +360,99 @@ class Sensitivity {
     }
   }
 
-  /// The velocity rows' rates (du, dw) at a stage with legs `legs` and position rows (x, y).
-  SLIPWALK_INLINE void rate(const Legs& legs, const Row& x, const Row& y, Row& du, Row& dw) const {
-    if (legs.lead.on) {
-      const Row du_x = x - lead_;
-      du = legs.lead.h_xx * du_x + legs.lead.h_xy * y;
-      dw = legs.lead.h_xy * du_x + legs.lead.h_yy * y;
-      add_parameter_terms(legs.lead, du, dw);
-    } else {
-      du.setZero();
-      dw.setZero();
+  /// The velocity rows' rates (du, dw) at a stage with legs `legs` and position rows (x, y):
+  /// the leading leg's terms where it pulls, the trailing leg's added where it does.
+  SLIPWALK_INLINE void rate(const Legs& legs, const Row& x, const Row& y, bool lead_clipped, Row& du,
+                            Row& dw) const {
+    using detail::select;
+    {
+      const LegTerms<P, T>& t = legs.lead;
+      const Row dx = x - flow_.lead;
+      Row u = t.h_xx * dx - t.minus_h_xy * y;
+      Row w = t.h_yy * y - t.minus_h_xy * dx;
+      add_parameter_terms(t, u, w);
+      du = lead_clipped ? select(t.on, u, Row{}) : u; // unclipped, the leading leg always pulls
+      dw = lead_clipped ? select(t.on, w, Row{}) : w;
     }
-    if (legs.trail.on) {
-      const Row du_x = x - trail_;
-      du += legs.trail.h_xx * du_x + legs.trail.h_xy * y;
-      dw += legs.trail.h_xy * du_x + legs.trail.h_yy * y;
-      add_parameter_terms(legs.trail, du, dw);
+    if (detail::any_of(legs.trail.on)) { // else its terms were not computed at all
+      const LegTerms<P, T>& t = legs.trail;
+      const Row dx = x - flow_.trail;
+      Row u = du + (t.h_xx * dx - t.minus_h_xy * y);
+      Row w = dw + (t.h_yy * y - t.minus_h_xy * dx);
+      add_parameter_terms(t, u, w);
+      du = select(t.on, u, du);
+      dw = select(t.on, w, dw);
     }
     for (int j = 0; j < P; ++j) {
-      if (parameters_[j] == Parameter::gravity) dw(2 + j) -= 1.0;
+      if (parameters_[j] == Parameter::gravity) dw(2 + j) = dw(2 + j) - T(1.0);
     }
   }
 
   /// A leg's part of da/dp: d(per_length)/dp (x - x_toe, y).
-  SLIPWALK_INLINE static void add_parameter_terms(const LegTerms& t, Row& du, Row& dw) {
+  SLIPWALK_INLINE static void add_parameter_terms(const LegTerms<P, T>& t, Row& du, Row& dw) {
     for (int j = 0; j < P; ++j) {
-      du(2 + j) += t.per_length_p[static_cast<std::size_t>(j)] * t.dx;
-      dw(2 + j) += t.per_length_p[static_cast<std::size_t>(j)] * t.y;
+      du(2 + j) = du(2 + j) + t.per_length_p[static_cast<std::size_t>(j)] * t.dx;
+      dw(2 + j) = dw(2 + j) + t.per_length_p[static_cast<std::size_t>(j)] * t.y;
     }
   }
 
+  /// Legs a where m, else b.
+  SLIPWALK_INLINE static Legs select_legs(const M& m, const Legs& a, const Legs& b) {
+    const auto one = [&](const LegTerms<P, T>& x, const LegTerms<P, T>& y) SLIPWALK_INLINE_LAMBDA {
+      using detail::select;
+      LegTerms<P, T> r;
+      r.on = (m && x.on) || (!m && y.on);
+      r.h_xx = select(m, x.h_xx, y.h_xx);
+      r.minus_h_xy = select(m, x.minus_h_xy, y.minus_h_xy);
+      r.h_yy = select(m, x.h_yy, y.h_yy);
+      r.dx = select(m, x.dx, y.dx);
+      r.y = select(m, x.y, y.y);
+      for (std::size_t j = 0; j < P; ++j) r.per_length_p[j] = select(m, x.per_length_p[j], y.per_length_p[j]);
+      return r;
+    };
+    return {one(a.lead, b.lead), one(a.trail, b.trail)};
+  }
+
+  template <class U>
+  static TangentRow<double, columns> lane_of(const TangentRow<U, columns>& r, int i) {
+    TangentRow<double, columns> out;
+    for (int j = 0; j < columns; ++j) out(j) = detail::lane(r(j), i);
+    return out;
+  }
+  template <class U>
+  static void set_lane_of(TangentRow<U, columns>& r, int i, const TangentRow<double, columns>& v) {
+    for (int j = 0; j < columns; ++j) detail::set_lane(r(j), i, v(j));
+  }
+  static LegsTerms<P> lane_of(const Legs& legs, int i) {
+    const auto one = [&](const LegTerms<P, T>& t) {
+      LegTerms<P> out{detail::lane(t.on, i),
+                      detail::lane(t.h_xx, i),
+                      detail::lane(t.minus_h_xy, i),
+                      detail::lane(t.h_yy, i),
+                      detail::lane(t.dx, i),
+                      detail::lane(t.y, i),
+                      {}};
+      for (std::size_t j = 0; j < P; ++j) out.per_length_p[j] = detail::lane(t.per_length_p[j], i);
+      return out;
+    };
+    return {one(legs.lead), one(legs.trail)};
+  }
+  static void set_lane_of(Legs& legs, int i, const LegsTerms<P>& v) {
+    const auto one = [&](LegTerms<P, T>& t, const LegTerms<P>& x) {
+      detail::set_lane(t.on, i, x.on);
+      detail::set_lane(t.h_xx, i, x.h_xx);
+      detail::set_lane(t.minus_h_xy, i, x.minus_h_xy);
+      detail::set_lane(t.h_yy, i, x.h_yy);
+      detail::set_lane(t.dx, i, x.dx);
+      detail::set_lane(t.y, i, x.y);
+      for (std::size_t j = 0; j < P; ++j) detail::set_lane(t.per_length_p[j], i, x.per_length_p[j]);
+    };
+    one(legs.lead, v.lead);
+    one(legs.trail, v.trail);
+  }
+
   std::array<Parameter, P> parameters_{};
-  std::array<Row, 4> d_{};       ///< the rows of D: d(x, y, vx, vy)/dq
-  std::array<Row, 4> pending_{}; ///< D at the end of the last step, until accepted
-  Row lead_ = Row::Zero();       ///< d x_lead / dq
-  Row trail_ = Row::Zero();      ///< d x_trail / dq
-  std::array<Legs, 2> legs_{};   ///< the legs at the next step's start and at the last step's end
-  std::size_t start_index_ = 0;  ///< which of legs_ is the start's
-  bool start_known_ = false;     ///< the start's legs are of the current state and contacts
+  TangentFlow<P, T> flow_{};
 };
 
 } // namespace slipwalk

@@ -31,6 +31,9 @@ namespace slipwalk {
 /// The tangent of a walker that has none.
 struct NoTangent {
   static constexpr int columns = 0;
+  struct Lane {};
+  template <class U>
+  using OfLanes = NoTangent;
 };
 
 /// A run of the walker integrated with fixed-step RK4 and located events: construct at a VLO,
@@ -43,6 +46,8 @@ class BasicWalker : public PhaseMachine<BasicWalker<Tangent>> {
   static constexpr bool kTangent = Tangent::columns > 0;
 
  public:
+  using TangentType = Tangent;
+
   BasicWalker(const WalkSettings& settings, double energy, VloState start, Tangent tangent = {})
       : Base(settings, energy, start), tangent_(std::move(tangent)) {
     if constexpr (kTangent) tangent_.begin(settings, energy, start, this->flow_.s);
@@ -64,17 +69,18 @@ class BasicWalker : public PhaseMachine<BasicWalker<Tangent>> {
   /// The derivatives of the state with respect to the start and parameters (variational.hpp).
   const Tangent& tangent() const { return tangent_; }
 
-  /// Takes back the flow from a lockstep lane that advanced it by `steps` RK4 steps without an
-  /// event (the mode does not change between events).
-  void resume(const Flow<>& flow, std::int64_t steps) {
+  /// Takes back the flow (and the tangent's) from a lockstep lane that advanced it by `steps` RK4
+  /// steps without an event (the mode does not change between events).
+  void resume(const Flow<>& flow, std::int64_t steps, const typename Tangent::Lane& tangent = {}) {
     this->flow_ = flow;
     rk4_steps_ += steps;
+    if constexpr (kTangent) tangent_.resume(tangent);
   }
 
   /// Completes a step whose end state `end` (after settings().dt) and its evaluation the caller
   /// computed: accepts it, or locates the first event in it and applies its reset. `step` is
-  /// this after an RK4 step; the lockstep lanes compute `end` for many walkers at once and hand
-  /// a walker the steps that have an event (walkers without a tangent only).
+  /// this after an RK4 step; the lockstep lanes compute `end` (and the tangent's) for many
+  /// walkers at once and hand a walker the steps that have an event.
   template <class Observer>
   void finish_step(const State<>& end, const Evaluation<>& e, Observer& observer) {
     const WalkSettings& settings = this->settings_;

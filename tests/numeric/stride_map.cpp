@@ -178,3 +178,38 @@ TEST_CASE("Each column of dP/dp predicts P at a parameter moved well beyond the 
     CHECK(error < 1e-2 * change);
   }
 }
+
+TEST_CASE("Newton's strides in lockstep lanes give each start exactly its own run's result",
+          "[numeric][fixed_points][lockstep]") {
+  // Starts over the grid of point mode at (812 J, alpha_14): some converge to its symmetric and
+  // asymmetric gaits, some leave the walking region at once, some stall; batched, each must
+  // end where refine_fixed_point ends from it alone, bit for bit.
+  const WalkSettings map = map_at(14);
+  const double low = std::sin(map.touchdown_angle);
+  std::vector<VloState> starts;
+  for (int a = 0; a < 6; ++a) {
+    for (int b = 0; b < 5; ++b) starts.push_back({low + (a + 0.5) * (1.0 - low) / 6, -0.4 + 0.2 * b});
+  }
+  const std::vector<double> energies(starts.size(), 812.0);
+  const std::vector<FixedPoint> batched = detail::refine_all(
+      starts, energies, [&](std::int64_t) { return map; }, NewtonOptions{}, Rk4Walkers{}, {});
+  int converged = 0;
+  int failed = 0;
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    INFO("start " << i << ": (" << starts[i].y << ", " << starts[i].vy << ")");
+    const FixedPoint alone = refine_fixed_point(map, 812.0, starts[i]);
+    CHECK(batched[i].converged == alone.converged);
+    CHECK(batched[i].status == alone.status);
+    CHECK(batched[i].iterations == alone.iterations);
+    CHECK(batched[i].z.y == alone.z.y);
+    CHECK(batched[i].z.vy == alone.z.vy);
+    CHECK(batched[i].residual == alone.residual);
+    CHECK(batched[i].jacobian == alone.jacobian);
+    converged += alone.converged;
+    failed += alone.status != Status::ok;
+  }
+  // The starts exercise every way a run can end.
+  CHECK(converged > 0);
+  CHECK(failed > 0);
+  CHECK(converged + failed < static_cast<int>(starts.size()));
+}

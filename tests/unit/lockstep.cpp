@@ -1,14 +1,17 @@
 // The lockstep batch on its own: walkers that enter their lanes in different phases and with
-// different models end exactly as they do alone, at one lane and at the build's lane count.
+// different models end exactly as they do alone, with their tangents where they carry one, at
+// one lane, at 4 and 8 and at the build's lane count.
 #include <catch2/catch.hpp>
 
 #include <cstring>
 #include <optional>
 #include <set>
+#include <type_traits>
 #include <vector>
 
 #include <slipwalk/grid.hpp>
 #include <slipwalk/lockstep.hpp>
+#include <slipwalk/variational.hpp>
 
 using namespace slipwalk;
 
@@ -16,14 +19,30 @@ namespace {
 
 struct Vlos {
   std::vector<Event> events;
-  void on_event(const Walker&, const Event& e) { events.push_back(e); }
+  template <class W>
+  void on_event(const W&, const Event& e) {
+    events.push_back(e);
+  }
 };
 
+template <class W>
 struct Job {
-  Walker walker;
+  W walker;
   Vlos observer;
   int index;
 };
+
+/// The walker with a tangent in two parameters, so that the parameters' terms run in the lanes.
+using TangentWalker = BasicWalker<Sensitivity<2>>;
+
+template <class W>
+W make_walker(const WalkSettings& s, double energy, VloState z) {
+  if constexpr (std::is_same_v<W, Walker>) {
+    return Walker(s, energy, z);
+  } else {
+    return W(s, energy, z, Sensitivity<2>({Parameter::stiffness, Parameter::alpha}));
+  }
+}
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
@@ -34,46 +53,47 @@ bool same_state(const State<>& a, const State<>& b) {
 /// Nine walkers near the stable gait at E = 807 J, alpha_17 of the seed grid, each with its own
 /// stiffness and energy, advanced alone by 35 i RK4 steps: the lanes receive them in single
 /// support before and after the VLO and in double support.
-std::vector<Job> walkers_in_every_phase(std::set<Phase>& phases) {
+template <class W>
+std::vector<Job<W>> walkers_in_every_phase(std::set<Phase>& phases) {
   const Grid grid;
-  std::vector<Job> jobs;
+  std::vector<Job<W>> jobs;
   for (int i = 0; i < 9; ++i) {
     WalkSettings s;
     s.model.stiffness = 13600.0 + 100.0 * i;
     s.touchdown_angle = grid.alpha.value(17);
     s.dt = 1e-3;
     s.goal = {0, 6};
-    jobs.push_back({Walker(s, 807.0 + 0.25 * i, {0.968, 0.0}), {}, i});
-    Job& job = jobs.back();
+    jobs.push_back({make_walker<W>(s, 807.0 + 0.25 * i, {0.968, 0.0}), {}, i});
+    Job<W>& job = jobs.back();
     for (int k = 0; k < 35 * i && job.walker.status() == Status::running; ++k) job.walker.step(job.observer);
     phases.insert(job.walker.phase());
   }
   return jobs;
 }
 
-template <int L>
+template <int L, class W = Walker>
 void check_lockstep_matches_single_runs() {
   std::set<Phase> phases;
-  std::vector<Job> batch = walkers_in_every_phase(phases);
+  std::vector<Job<W>> batch = walkers_in_every_phase<W>(phases);
   REQUIRE(phases.size() == kPhases.size());
-  std::vector<Job> alone = batch;
-  for (Job& job : alone) job.walker.run(job.observer);
+  std::vector<Job<W>> alone = batch;
+  for (Job<W>& job : alone) job.walker.run(job.observer);
 
   std::size_t next = 0;
-  std::vector<std::optional<Job>> done(batch.size());
-  Lockstep<L, Job>::run(
-      [&](std::optional<Job>& job) {
+  std::vector<std::optional<Job<W>>> done(batch.size());
+  Lockstep<L, Job<W>>::run(
+      [&](std::optional<Job<W>>& job) {
         if (next == batch.size()) return false;
         job.emplace(batch[next++]);
         return true;
       },
-      [&](Job& job) { done[job.index] = job; });
+      [&](Job<W>& job) { done[job.index] = job; });
   int ok = 0;
   for (std::size_t i = 0; i < alone.size(); ++i) {
     INFO("walker " << i << ", " << L << " lanes");
     REQUIRE(done[i]);
-    const Walker& a = alone[i].walker;
-    const Walker& b = done[i]->walker;
+    const W& a = alone[i].walker;
+    const W& b = done[i]->walker;
     CHECK(a.status() == b.status());
     CHECK(same_bits(a.time(), b.time()));
     CHECK(same_state(a.state(), b.state()));
@@ -81,6 +101,14 @@ void check_lockstep_matches_single_runs() {
     CHECK(a.strides() == b.strides());
     CHECK(same_bits(a.max_energy_error(), b.max_energy_error()));
     CHECK(a.integration_steps() == b.integration_steps());
+    if constexpr (!std::is_same_v<W, Walker>) {
+      const auto ta = a.tangent().state();
+      const auto tb = b.tangent().state();
+      for (int r = 0; r < ta.rows(); ++r) {
+        for (int c = 0; c < ta.cols(); ++c) CHECK(same_bits(ta(r, c), tb(r, c)));
+      }
+      CHECK(ta.cwiseAbs().maxCoeff() > 0.0);
+    }
     const std::vector<Event>& ea = alone[i].observer.events;
     const std::vector<Event>& eb = done[i]->observer.events;
     REQUIRE(ea.size() == eb.size());
@@ -104,5 +132,15 @@ TEST_CASE("Walkers entering the lanes in every phase, each with its own model, e
   check_lockstep_matches_single_runs<4>();
   check_lockstep_matches_single_runs<8>();
   if constexpr (kLanes != 4 && kLanes != 8) check_lockstep_matches_single_runs<kLanes>();
+#endif
+}
+
+TEST_CASE("Walkers with a tangent in the lanes end with the tangent they have alone",
+          "[lockstep][variational]") {
+  check_lockstep_matches_single_runs<1, TangentWalker>();
+#if SLIPWALK_SIMD
+  check_lockstep_matches_single_runs<4, TangentWalker>();
+  check_lockstep_matches_single_runs<8, TangentWalker>();
+  if constexpr (kLanes != 4 && kLanes != 8) check_lockstep_matches_single_runs<kLanes, TangentWalker>();
 #endif
 }

@@ -36,7 +36,14 @@ struct Lanes<1> {
   using Mask = bool;
 };
 
+/// The mask type of a number type: bool for double, a pack's mask for a pack.
+template <class T>
+struct MaskOf {
+  using type = bool;
+};
+
 SLIPWALK_INLINE bool any_of(bool m) { return m; }
+SLIPWALK_INLINE bool all_of(bool m) { return m; }
 SLIPWALK_INLINE bool none_of(bool m) { return !m; }
 SLIPWALK_INLINE double select(bool m, double a, double b) { return m ? a : b; }
 SLIPWALK_INLINE double lane(double p, int) { return p; }
@@ -55,8 +62,17 @@ struct Lanes {
 };
 
 template <class Abi>
+struct MaskOf<stdx::simd<double, Abi>> {
+  using type = stdx::simd_mask<double, Abi>;
+};
+
+template <class Abi>
 SLIPWALK_INLINE bool any_of(const stdx::simd_mask<double, Abi>& m) {
   return stdx::any_of(m);
+}
+template <class Abi>
+SLIPWALK_INLINE bool all_of(const stdx::simd_mask<double, Abi>& m) {
+  return stdx::all_of(m);
 }
 template <class Abi>
 SLIPWALK_INLINE bool none_of(const stdx::simd_mask<double, Abi>& m) {
