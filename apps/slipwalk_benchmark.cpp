@@ -11,7 +11,11 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <type_traits>
 #include <vector>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include <slipwalk/fixed_points.hpp>
 #include <slipwalk/scan.hpp>
@@ -44,6 +48,28 @@ Timing median_time(int repeats, const std::function<void()>& f) {
   std::sort(wall.begin(), wall.end());
   std::sort(cpu.begin(), cpu.end());
   return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
+}
+
+/// Two computations timed in turn, `repeats` times each, so that both see the same state of a
+/// shared machine: their median wall seconds and the median of the ratios b / a of each turn.
+struct Paired {
+  double a;
+  double b;
+  double ratio;
+};
+
+Paired paired_times(int repeats, const std::function<void()>& a, const std::function<void()>& b) {
+  std::vector<double> ta, tb, ratio;
+  for (int i = 0; i < repeats; ++i) {
+    ta.push_back(median_time(1, a).wall);
+    tb.push_back(median_time(1, b).wall);
+    ratio.push_back(tb.back() / ta.back());
+  }
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  return {median(ta), median(tb), median(ratio)};
 }
 
 std::string first_line_with(const char* path, const std::string& key) {
@@ -98,6 +124,15 @@ ScanRunMeasure measure_scan_grid(const std::string& command) {
   getrusage(RUSAGE_CHILDREN, &u); // the largest of the children waited for: scan_grid (and its shell)
   m.peak_rss_mib = u.ru_maxrss / 1024.0;
   return m;
+}
+
+/// Sets the number of OpenMP threads of the parallel regions that follow.
+void set_threads(int n) {
+#ifdef _OPENMP
+  omp_set_num_threads(n);
+#else
+  (void)n;
+#endif
 }
 
 /// Makes the compiler keep the computation of `v` (which nothing else reads).
@@ -339,6 +374,79 @@ int main(int argc, char** argv) {
         fp.gaits.size(), plain.wall * 1e6 / n, exact.wall * 1e6 / n, exact.wall / plain.wall,
         with_alpha.wall * 1e6 / n, with_alpha.wall / plain.wall, differences.wall * 1e6 / n,
         differences.wall / plain.wall);
+
+    // The same maps in one lockstep batch of kLanes lanes: P alone, and P with dP/dz (the
+    // tangent stepping in the lanes with the state), as point mode and the scan's Newton runs
+    // compute them; timed in turn.
+    const auto in_lanes = [&]<class Job>(std::type_identity<Job>, const auto& emplace) {
+      return [&, emplace] {
+        std::size_t next = 0;
+        Lockstep<kLanes, Job>::run(
+            [&](std::optional<Job>& job) {
+              if (next == fp.gaits.size()) return false;
+              emplace(job, fp.gaits[next++]);
+              return true;
+            },
+            [](Job& job) { keep(job.walker.status()); });
+      };
+    };
+    const auto map_of = [](const FixedPoint& g) {
+      WalkSettings map;
+      map.touchdown_angle = g.alpha;
+      map.dt = 1e-4;
+      map.goal = {1, 0};
+      return map;
+    };
+    std::vector<Stride> sink(fp.gaits.size());
+    const std::array<Parameter, 0> none{};
+    const Paired lanes = paired_times(
+        repeats,
+        in_lanes(std::type_identity<detail::MapJob>{},
+                 [&](auto& job, const FixedPoint& g) {
+                   job.emplace(detail::MapJob{Walker(map_of(g), g.energy, g.z), detail::NextVlo{&sink[0]}});
+                 }),
+        in_lanes(std::type_identity<detail::VariationalJob<0>>{},
+                 [&](auto& job, const FixedPoint& g) { job.emplace(map_of(g), g.energy, g.z, none); }));
+    std::printf(
+        "  in %d lockstep lanes, timed in turn, us per map: P alone %.2f; with dP/dz (variational) %.2f, "
+        "%.2fx\n",
+        kLanes, lanes.a * 1e6 / n, lanes.b * 1e6 / n, lanes.ratio);
+  }
+
+  {
+    // Newton from point mode's grid of starts at (839 J, 1.15 rad), 1 thread: each start's
+    // strides one at a time (refine_fixed_point, as point mode ran them before), and the strides
+    // of many runs in lockstep lanes (as it runs them now).
+    WalkSettings map;
+    map.touchdown_angle = 1.15;
+    map.dt = 1e-4;
+    const PointSearch search;
+    const double low = std::sin(map.touchdown_angle);
+    std::vector<VloState> starts;
+    for (int a = 0; a < search.start_heights; ++a) {
+      for (int b = 0; b < search.start_velocities; ++b) {
+        starts.push_back({low + (a + 0.5) * (1.0 - low) / search.start_heights,
+                          -search.max_vy + 2.0 * search.max_vy * b / (search.start_velocities - 1)});
+      }
+    }
+    const std::vector<double> energies(starts.size(), 839.0);
+    const int threads = detail::omp_max_threads();
+    set_threads(1);
+    const Paired newton = paired_times(
+        repeats,
+        [&] {
+          for (const VloState& z : starts) keep(refine_fixed_point(map, 839.0, z));
+        },
+        [&] {
+          keep(detail::refine_all(starts, energies, [&](std::int64_t) { return map; }, NewtonOptions{},
+                                  Rk4Walkers{}, {}));
+        });
+    set_threads(threads);
+    std::printf(
+        "\nNewton from point mode's %zu starts at E = 839 J, alpha = 1.15 rad, 1 thread, timed in turn: one "
+        "stride "
+        "at a time %.3f s, their strides in %d lanes %.3f s: %.1fx faster\n",
+        starts.size(), newton.a, kLanes, newton.b, 1.0 / newton.ratio);
   }
 
   {

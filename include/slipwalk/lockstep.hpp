@@ -14,8 +14,10 @@
 /// contains an event (or reaches the timeout) is handed back to its walker's own finish_step,
 /// which locates and applies it exactly as in a single run; the other lanes are unaffected.
 /// The lanes hold each walker's Mode and Flow (guards.hpp), taken from the walker and given back
-/// through them. Every lane performs the IEEE operations of Walker in the same order, so a
-/// walker's results are bit-identical whichever way it is run: the tests check that.
+/// through them; a walker with a tangent (variational.hpp) hands over its TangentFlow too, and
+/// the tangent steps in the lanes with the state. Every lane performs the IEEE operations of the
+/// single walker in the same order, so a walker's results are bit-identical whichever way it is
+/// run: the tests check that.
 ///
 /// (Eigen's arrays are not usable for the packs: with AVX-512, Eigen 3.4 computes a double sqrt
 /// from an approximate reciprocal unless EIGEN_FAST_MATH is off, and then one lane at a time.)
@@ -123,7 +125,7 @@ class Lockstep {
     if (!configured_) {
       shared_ = s;
       clipping_ = w.clipping();
-      if constexpr (kTangent) tangent_ = Lanes(w.tangent().parameters());
+      if constexpr (kTangent) tangent_ = TangentLanes(w.tangent().parameters());
       configured_ = true;
     } else if (s.rules != shared_.rules || s.dt != shared_.dt ||
                s.max_stride_time != shared_.max_stride_time || s.locate_events != shared_.locate_events) {
@@ -246,8 +248,8 @@ class Lockstep {
   Flow<Pack, Mask> flow_{};
   Mask active_{};
   Pack steps_{}; ///< each lane's steps since its walker last had its flow (exact in a double)
-  using Lanes = typename Tangent::template OfLanes<Pack>;
-  Lanes tangent_{}; ///< the lanes' tangents (none for walkers without)
+  using TangentLanes = typename Tangent::template OfLanes<Pack>;
+  TangentLanes tangent_{}; ///< the lanes' tangents (none for walkers without)
   LaneUse use_;
 };
 
