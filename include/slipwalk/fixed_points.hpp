@@ -16,6 +16,7 @@
 #include <deque>
 #include <functional>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <span>
@@ -122,24 +123,22 @@ std::vector<FixedPoint> refine_all(const std::vector<VloState>& starts, const st
   std::vector<FixedPoint> refined(n);
   if constexpr (std::is_same_v<Walkers, Rk4Walkers>) {
     if (newton.jacobian == JacobianMethod::variational) {
-      std::vector<std::optional<NewtonSearch>> searches(n); // each touched by one thread only
       std::atomic<std::int64_t> next_start{0};
 #pragma omp parallel
       {
-        std::deque<std::int64_t> ready;  // this thread's runs waiting for a lane
-        std::vector<std::int64_t> going; // and all of its runs not yet done
-        std::size_t turn = 0;            // whose trial a lane computes ahead next
+        std::deque<std::int64_t> ready;             // this thread's runs waiting for a lane
+        std::map<std::int64_t, NewtonSearch> going; // and all of its runs not yet done (a few a lane)
+        std::int64_t turn = -1;                     // whose trial a lane computed ahead last
         const auto take_start = [&] {
           const std::int64_t i = next_start++;
           if (i >= n || (stop && stop())) return false;
-          searches[i].emplace(NewtonSearch{NewtonRun(settings_of(i), energies[i], starts[i], newton, true)});
+          going.emplace(i, NewtonSearch{NewtonRun(settings_of(i), energies[i], starts[i], newton, true)});
           ready.push_back(i);
-          going.push_back(i);
           return true;
         };
         // Gives lane `job` run i's trial k halvings past the one it asks for.
         const auto issue = [&](std::optional<NewtonJob>& job, std::int64_t i, int k, VloState z) {
-          NewtonSearch& s = *searches[i];
+          NewtonSearch& s = going.at(i);
           const int h = s.run.halving() + k;
           s.issued |= 1u << h;
           job.emplace(settings_of(i), energies[i], z, i, s.run.generation(), h);
@@ -149,15 +148,18 @@ std::vector<FixedPoint> refine_all(const std::vector<VloState>& starts, const st
           if (!ready.empty()) {
             const std::int64_t i = ready.front();
             ready.pop_front();
-            issue(job, i, 0, searches[i]->run.point());
+            issue(job, i, 0, going.at(i).run.point());
             return true;
           }
-          for (std::size_t tried = 0; tried < going.size(); ++tried) {
-            const std::int64_t i = going[turn++ % going.size()];
-            const NewtonSearch& s = *searches[i];
+          // The runs in turn, from the one after the last that had a trial computed ahead.
+          auto it = going.upper_bound(turn);
+          for (std::size_t tried = 0; tried < going.size(); ++tried, ++it) {
+            if (it == going.end()) it = going.begin();
+            const auto& [i, s] = *it;
             for (int k = 1; const std::optional<VloState> z = s.run.lookahead(k); ++k) {
               const int h = s.run.halving() + k;
               if ((s.issued >> h & 1u) == 0 && !s.ahead[h]) {
+                turn = i;
                 issue(job, i, k, *z);
                 return true;
               }
@@ -167,14 +169,13 @@ std::vector<FixedPoint> refine_all(const std::vector<VloState>& starts, const st
         };
         // Hands run i the stride it asked for, and then any it asks for next that arrived early.
         const auto deliver = [&](std::int64_t i, StrideDerivatives d) {
-          NewtonSearch& s = *searches[i];
+          NewtonSearch& s = going.at(i);
           for (;;) {
             const int generation = s.run.generation();
             s.run.take_stride(d);
             if (s.run.need() != NewtonRun::Need::stride) {
               refined[i] = s.run.result();
-              searches[i].reset();
-              going.erase(std::find(going.begin(), going.end(), i));
+              going.erase(i);
               return;
             }
             if (s.run.generation() != generation) { // a new step: the trials of the last are moot
@@ -190,8 +191,9 @@ std::vector<FixedPoint> refine_all(const std::vector<VloState>& starts, const st
         };
         const auto sink = [&](NewtonJob& job) {
           const StrideDerivatives& d = job.finish();
-          if (!searches[job.run]) return; // the run ended while this trial was in a lane
-          NewtonSearch& s = *searches[job.run];
+          const auto it = going.find(job.run);
+          if (it == going.end()) return; // the run ended while this trial was in a lane
+          NewtonSearch& s = it->second;
           if (job.generation != s.run.generation()) return; // a trial of a step already taken
           if (job.halving == s.run.halving()) return deliver(job.run, d);
           s.ahead[job.halving] = d;
