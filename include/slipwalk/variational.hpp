@@ -86,7 +86,7 @@ template <int P, class T = double>
 struct LegTerms {
   typename detail::MaskOf<T>::type on; ///< in contact and pulling (a clipped slack leg has no force)
   T h_xx;                              ///< H [1/s^2]
-  T minus_h_xy;                        ///< -H_xy = c (x - x_toe) y [1/s^2]
+  T minus_h_xy;                        ///< -H_xy = c (x - x_toe) y, c = (k/m) l0 / l^3 [1/s^2]
   T h_yy;
   T dx;                          ///< x - x_toe [m]
   T y;                           ///< [m]
