@@ -420,15 +420,7 @@ int main(int argc, char** argv) {
     WalkSettings map;
     map.touchdown_angle = 1.15;
     map.dt = 1e-4;
-    const PointSearch search;
-    const double low = std::sin(map.touchdown_angle);
-    std::vector<VloState> starts;
-    for (int a = 0; a < search.start_heights; ++a) {
-      for (int b = 0; b < search.start_velocities; ++b) {
-        starts.push_back({low + (a + 0.5) * (1.0 - low) / search.start_heights,
-                          -search.max_vy + 2.0 * search.max_vy * b / (search.start_velocities - 1)});
-      }
-    }
+    const std::vector<VloState> starts = grid_starts(map, PointSearch{});
     const std::vector<double> energies(starts.size(), 839.0);
     const int threads = detail::omp_max_threads();
     set_threads(1);

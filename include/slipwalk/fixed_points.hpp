@@ -121,87 +121,85 @@ std::vector<FixedPoint> refine_all(const std::vector<VloState>& starts, const st
                                    const Walkers& walkers, const StopRequest& stop) {
   const auto n = static_cast<std::int64_t>(starts.size());
   std::vector<FixedPoint> refined(n);
-  if constexpr (std::is_same_v<Walkers, Rk4Walkers>) {
-    if (newton.jacobian == JacobianMethod::variational) {
-      std::atomic<std::int64_t> next_start{0};
+  if (variational_newton<Walkers>(newton)) {
+    std::atomic<std::int64_t> next_start{0};
 #pragma omp parallel
-      {
-        std::deque<std::int64_t> ready;             // this thread's runs waiting for a lane
-        std::map<std::int64_t, NewtonSearch> going; // and all of its runs not yet done (a few a lane)
-        std::int64_t turn = -1;                     // whose trial a lane computed ahead last
-        const auto take_start = [&] {
-          const std::int64_t i = next_start++;
-          if (i >= n || (stop && stop())) return false;
-          going.emplace(i, NewtonSearch{NewtonRun(settings_of(i), energies[i], starts[i], newton, true)});
-          ready.push_back(i);
+    {
+      std::deque<std::int64_t> ready;             // this thread's runs waiting for a lane
+      std::map<std::int64_t, NewtonSearch> going; // and all of its runs not yet done (a few a lane)
+      std::int64_t turn = -1;                     // whose trial a lane computed ahead last
+      const auto take_start = [&] {
+        const std::int64_t i = next_start++;
+        if (i >= n || (stop && stop())) return false;
+        going.emplace(i, NewtonSearch{NewtonRun(settings_of(i), energies[i], starts[i], newton, true)});
+        ready.push_back(i);
+        return true;
+      };
+      // Gives lane `job` run i's trial k halvings past the one it asks for.
+      const auto issue = [&](std::optional<NewtonJob>& job, std::int64_t i, int k, VloState z) {
+        NewtonSearch& s = going.at(i);
+        const int h = s.run.halving() + k;
+        s.issued |= 1u << h;
+        job.emplace(settings_of(i), energies[i], z, i, s.run.generation(), h);
+      };
+      const auto source = [&](std::optional<NewtonJob>& job) {
+        if (ready.empty()) take_start();
+        if (!ready.empty()) {
+          const std::int64_t i = ready.front();
+          ready.pop_front();
+          issue(job, i, 0, going.at(i).run.point());
           return true;
-        };
-        // Gives lane `job` run i's trial k halvings past the one it asks for.
-        const auto issue = [&](std::optional<NewtonJob>& job, std::int64_t i, int k, VloState z) {
-          NewtonSearch& s = going.at(i);
-          const int h = s.run.halving() + k;
-          s.issued |= 1u << h;
-          job.emplace(settings_of(i), energies[i], z, i, s.run.generation(), h);
-        };
-        const auto source = [&](std::optional<NewtonJob>& job) {
-          if (ready.empty()) take_start();
-          if (!ready.empty()) {
-            const std::int64_t i = ready.front();
-            ready.pop_front();
-            issue(job, i, 0, going.at(i).run.point());
-            return true;
-          }
-          // The runs in turn, from the one after the last that had a trial computed ahead.
-          auto it = going.upper_bound(turn);
-          for (std::size_t tried = 0; tried < going.size(); ++tried, ++it) {
-            if (it == going.end()) it = going.begin();
-            const auto& [i, s] = *it;
-            for (int k = 1; const std::optional<VloState> z = s.run.lookahead(k); ++k) {
-              const int h = s.run.halving() + k;
-              if ((s.issued >> h & 1u) == 0 && !s.ahead[h]) {
-                turn = i;
-                issue(job, i, k, *z);
-                return true;
-              }
+        }
+        // The runs in turn, from the one after the last that had a trial computed ahead.
+        auto it = going.upper_bound(turn);
+        for (std::size_t tried = 0; tried < going.size(); ++tried, ++it) {
+          if (it == going.end()) it = going.begin();
+          const auto& [i, s] = *it;
+          for (int k = 1; const std::optional<VloState> z = s.run.lookahead(k); ++k) {
+            const int h = s.run.halving() + k;
+            if ((s.issued >> h & 1u) == 0 && !s.ahead[h]) {
+              turn = i;
+              issue(job, i, k, *z);
+              return true;
             }
           }
-          return false;
-        };
-        // Hands run i the stride it asked for, and then any it asks for next that arrived early.
-        const auto deliver = [&](std::int64_t i, StrideDerivatives d) {
-          NewtonSearch& s = going.at(i);
-          for (;;) {
-            const int generation = s.run.generation();
-            s.run.take_stride(d);
-            if (s.run.need() != NewtonRun::Need::stride) {
-              refined[i] = s.run.result();
-              going.erase(i);
-              return;
-            }
-            if (s.run.generation() != generation) { // a new step: the trials of the last are moot
-              s.issued = 0;
-              s.ahead = {};
-            }
-            std::optional<StrideDerivatives>& early = s.ahead[s.run.halving()];
-            if (!early) break;
-            d = *early;
-            early.reset();
+        }
+        return false;
+      };
+      // Hands run i the stride it asked for, and then any it asks for next that arrived early.
+      const auto deliver = [&](std::int64_t i, StrideDerivatives d) {
+        NewtonSearch& s = going.at(i);
+        for (;;) {
+          const int generation = s.run.generation();
+          s.run.take_stride(d);
+          if (s.run.need() != NewtonRun::Need::stride) {
+            refined[i] = s.run.result();
+            going.erase(i);
+            return;
           }
-          if ((s.issued >> s.run.halving() & 1u) == 0) ready.push_front(i); // else it is in a lane
-        };
-        const auto sink = [&](NewtonJob& job) {
-          const StrideDerivatives& d = job.finish();
-          const auto it = going.find(job.run);
-          if (it == going.end()) return; // the run ended while this trial was in a lane
-          NewtonSearch& s = it->second;
-          if (job.generation != s.run.generation()) return; // a trial of a step already taken
-          if (job.halving == s.run.halving()) return deliver(job.run, d);
-          s.ahead[job.halving] = d;
-        };
-        Lockstep<kLanes, NewtonJob>::run(source, sink);
-      }
-      return refined;
+          if (s.run.generation() != generation) { // a new step: the trials of the last are moot
+            s.issued = 0;
+            s.ahead = {};
+          }
+          std::optional<StrideDerivatives>& early = s.ahead[s.run.halving()];
+          if (!early) break;
+          d = *early;
+          early.reset();
+        }
+        if ((s.issued >> s.run.halving() & 1u) == 0) ready.push_front(i); // else it is in a lane
+      };
+      const auto sink = [&](NewtonJob& job) {
+        const StrideDerivatives& d = job.finish();
+        const auto it = going.find(job.run);
+        if (it == going.end()) return; // the run ended while this trial was in a lane
+        NewtonSearch& s = it->second;
+        if (job.generation != s.run.generation()) return; // a trial of a step already taken
+        if (job.halving == s.run.halving()) return deliver(job.run, d);
+        s.ahead[job.halving] = d;
+      };
+      Lockstep<kLanes, NewtonJob>::run(source, sink);
     }
+    return refined;
   }
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t i = 0; i < n; ++i) {
@@ -367,6 +365,24 @@ inline std::string validate_point_search(const WalkSettings& map, double energy,
   return {};
 }
 
+/// Point mode's coarse grid of Newton starts with `settings` (its angle and leg length):
+/// heights in (l0 sin(alpha), l0), vertical velocities in [-max_vy, max_vy].
+inline std::vector<VloState> grid_starts(const WalkSettings& settings, const PointSearch& search) {
+  const double l0 = settings.model.leg_length;
+  const double low = l0 * std::sin(settings.touchdown_angle);
+  std::vector<VloState> starts;
+  for (int a = 0; a < search.start_heights; ++a) {
+    for (int b = 0; b < search.start_velocities; ++b) {
+      const double y = low + (a + 0.5) * (l0 - low) / search.start_heights;
+      const double vy = search.start_velocities == 1
+                            ? 0.0
+                            : -search.max_vy + 2.0 * search.max_vy * b / (search.start_velocities - 1);
+      starts.push_back({y, vy});
+    }
+  }
+  return starts;
+}
+
 /// All fixed points found at energy `energy` [J] with `settings` (angle, model, rules, map dt).
 template <class Walkers = Rk4Walkers>
 std::vector<FixedPoint> fixed_points_at(const WalkSettings& settings, double energy,
@@ -410,15 +426,8 @@ std::vector<FixedPoint> fixed_points_at(const WalkSettings& settings, double ene
     starts.push_back({defined ? root : 0.5 * (ys[i] + ys[i + 1]), 0.0});
   }
   // Asymmetric gaits, and any others the bracketing missed.
-  for (int a = 0; a < search.start_heights; ++a) {
-    for (int b = 0; b < search.start_velocities; ++b) {
-      const double y = low + (a + 0.5) * (l0 - low) / search.start_heights;
-      const double vy = search.start_velocities == 1
-                            ? 0.0
-                            : -search.max_vy + 2.0 * search.max_vy * b / (search.start_velocities - 1);
-      starts.push_back({y, vy});
-    }
-  }
+  const std::vector<VloState> grid = grid_starts(settings, search);
+  starts.insert(starts.end(), grid.begin(), grid.end());
   starts.insert(starts.end(), search.guesses.begin(), search.guesses.end());
 
   std::vector<FixedPoint> gaits;

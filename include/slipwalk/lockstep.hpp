@@ -146,10 +146,7 @@ class Lockstep {
   /// Gives lane `lane`'s flow back to its walker.
   void store(int lane) {
     const auto steps = static_cast<std::int64_t>(detail::lane(steps_, lane));
-    if constexpr (kTangent)
-      jobs_[lane]->walker.resume(flow_of(lane), steps, tangent_.lane(lane));
-    else
-      jobs_[lane]->walker.resume(flow_of(lane), steps);
+    jobs_[lane]->walker.resume(flow_of(lane), steps, tangent_.lane(lane));
     use_.lane_steps += steps;
     detail::set_lane(steps_, lane, 0.0);
   }

@@ -34,6 +34,7 @@ struct NoTangent {
   struct Lane {};
   template <class U>
   using OfLanes = NoTangent;
+  Lane lane(int) const { return {}; } ///< a lane of lanes without a tangent: nothing to hand back
 };
 
 /// A run of the walker integrated with fixed-step RK4 and located events: construct at a VLO,
@@ -71,7 +72,7 @@ class BasicWalker : public PhaseMachine<BasicWalker<Tangent>> {
 
   /// Takes back the flow (and the tangent's) from a lockstep lane that advanced it by `steps` RK4
   /// steps without an event (the mode does not change between events).
-  void resume(const Flow<>& flow, std::int64_t steps, const typename Tangent::Lane& tangent = {}) {
+  void resume(const Flow<>& flow, std::int64_t steps, const typename Tangent::Lane& tangent) {
     this->flow_ = flow;
     rk4_steps_ += steps;
     if constexpr (kTangent) tangent_.resume(tangent);

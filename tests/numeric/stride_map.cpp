@@ -185,11 +185,11 @@ TEST_CASE("Newton's strides in lockstep lanes give each start exactly its own ru
   // asymmetric gaits, some leave the walking region at once, some stall; batched, each must
   // end where refine_fixed_point ends from it alone, bit for bit.
   const WalkSettings map = map_at(14);
-  const double low = std::sin(map.touchdown_angle);
-  std::vector<VloState> starts;
-  for (int a = 0; a < 6; ++a) {
-    for (int b = 0; b < 5; ++b) starts.push_back({low + (a + 0.5) * (1.0 - low) / 6, -0.4 + 0.2 * b});
-  }
+  PointSearch grid;
+  grid.start_heights = 6;
+  grid.start_velocities = 5;
+  grid.max_vy = 0.4;
+  const std::vector<VloState> starts = grid_starts(map, grid);
   const std::vector<double> energies(starts.size(), 812.0);
   const std::vector<FixedPoint> batched = detail::refine_all(
       starts, energies, [&](std::int64_t) { return map; }, NewtonOptions{}, Rk4Walkers{}, {});
