@@ -285,8 +285,11 @@ AtlasOptions atlas_options(const AtlasSpec& spec) {
   o.family.switch_only_at_stability_boundaries = spec.mode == "region";
   o.curve.derivatives = spec.derivatives;
   // A differences Jacobian is smooth only to about 1e-8 (its step divides the map's rounding):
-  // the test functions, determinants of it, are known no better than 1e-7.
-  o.curve.continuation.tolerance = spec.derivatives.method == JacobianMethod::differences ? 1e-7 : 1e-9;
+  // the test functions, determinants of it, are known no better than 1e-7, and their
+  // differences over the step of the test's gradient must stand well above that.
+  const bool differences = spec.derivatives.method == JacobianMethod::differences;
+  o.curve.continuation.tolerance = differences ? 1e-7 : 1e-9;
+  if (differences) o.curve.difference_step = 1e-5;
   o.lines = spec.lines;
   o.seed_points = spec.seed_points;
   return o;

@@ -30,7 +30,10 @@
 /// sign from one point to the next.
 ///
 /// A curve is followed both ways from its start until it leaves the parameter box (located
-/// on its edge), a stride fails, it stops bounding stable gaits, or it closes on itself.
+/// on its edge), a stride fails, it stops bounding stable gaits, its touchdown becomes nearly
+/// tangential (|vy| at touchdown down to kTangentialTouchdown, located: closer, the map's
+/// derivatives grow like 1/vy and the test function varies over ever shorter distances, so
+/// that the walk would only crawl on), or it closes on itself.
 /// A Neimark-Sacker curve stops where its pair becomes real (a 1:1 or 1:2 resonance, where it
 /// meets a fold or flip curve); a fold, branch-point or flip curve where the other eigenvalue,
 /// det(J) or -det(J), leaves the unit circle (a gait on either side of the curve is then
@@ -85,8 +88,12 @@ struct ParameterBox {
 struct CurveOptions {
   ContinuationOptions continuation;
   DerivativeOptions derivatives;
-  double difference_step = 1e-5; ///< of the test function's gradient, in the scaled unknowns
-  int max_points = 400;          ///< of one walk
+  /// Of the test function's gradient, in the scaled unknowns. The test functions vary over some
+  /// 1e-5 in y near a tangential touchdown, and the variational derivatives are smooth to
+  /// rounding: 1e-7 resolves them. Derivatives from differences are smooth only to about 1e-8
+  /// and need a longer step (gait_atlas takes 1e-5 for them).
+  double difference_step = 1e-7;
+  int max_points = 400; ///< of one walk
 };
 
 /// The defining system of a bifurcation curve (see the file comment).
@@ -317,6 +324,10 @@ std::optional<BoundaryCurve> follow_curve(const WalkSettings& settings, double e
                                                       : EndReason::stops_bounding,
             margin(a.value.gait.map_jacobian), margin(bpt.value.gait.map_jacobian),
             [&](const Point& p) { return margin(p.value.gait.map_jacobian); });
+      const auto touchdown_margin = [](const Point& p) {
+        return std::fabs(p.value.gait.stride.touchdown_vy) - kTangentialTouchdown;
+      };
+      bound(EndReason::tangential_touchdown, touchdown_margin(a), touchdown_margin(bpt), touchdown_margin);
       if (unresolved) return Step::shorter;
       if (end) {
         points.push_back(std::move(*end));

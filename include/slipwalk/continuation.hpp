@@ -14,7 +14,11 @@
 /// turns back. The next tangent solves [F'(x_{k+1}); t_k^T] t = (0, 1), which keeps its
 /// orientation through folds and simple branch points alike. The step grows after quick
 /// corrections and halves after failed ones (a stride that fails, Newton that does not
-/// converge, a tangent that turns by more than `max_turn`); below `min_step` the walk ends.
+/// converge, a tangent or a chord x_{k+1} - x_k that turns from t_k by more than `max_turn`);
+/// below `min_step` the walk ends. The chord's turn matters at a sharp fold: there the
+/// hyperplane of a long step cuts the curve's far side too, Newton may land there, and the
+/// tangent, oriented along t_k, then points back toward the fold, so that the walk would
+/// retrace the part it came along.
 ///
 /// A system is any type with `Value evaluate(const Eigen::VectorXd& x) const`, where Value
 /// has at least `bool ok`, `Eigen::VectorXd residual` (F(x)) and `Eigen::MatrixXd jacobian`
@@ -44,8 +48,9 @@ struct ContinuationOptions {
   double max_step = 0.1;
   double tolerance = 1e-11; ///< on max |F(x)| of a corrected point
   int max_iterations = 7;   ///< Newton iterations of one correction
-  double max_turn = 0.35;   ///< largest angle between successive tangents [rad]
-  int max_points = 3000;    ///< of one walk along the curve
+  /// Largest angle between successive tangents, and between a step's chord and its tangent [rad].
+  double max_turn = 0.35;
+  int max_points = 3000; ///< of one walk along the curve
 };
 
 /// A point of the curve: x, the system's value there, and the oriented unit tangent.
@@ -238,7 +243,8 @@ WalkEnd walk_curve(const System& system, CurvePoint<Value> start, const Continua
       if (ds < o.min_step) return WalkEnd::min_step;
       Value last{};
       auto next = point_along(system, here, ds, o, &last);
-      if (next && next->tangent.dot(here.tangent) > std::cos(o.max_turn)) {
+      if (next && next->tangent.dot(here.tangent) > std::cos(o.max_turn) &&
+          (next->x - here.x - ds * here.tangent).norm() <= ds * std::tan(o.max_turn)) {
         const Step what = visit(here, *next, ds);
         if (what == Step::stop) return WalkEnd::stopped;
         if (what == Step::accept) {

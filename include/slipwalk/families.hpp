@@ -146,36 +146,11 @@ struct Families {
   std::vector<Bifurcation> bifurcations;
 };
 
-/// What the events of one stride from a VLO looked like: where a family ends, they say why,
-/// and the take-off angle names the time-reversed mirror image of an asymmetric gait.
-struct StrideEvents {
-  Status status = Status::running;
-  double touchdown_vy = 0.0;  ///< vertical velocity at the touchdown [m/s]
-  double takeoff_angle = 0.0; ///< of the trailing leg from the horizontal at its take-off [rad]
-};
-
-namespace detail {
-struct StrideEventsObserver {
-  StrideEvents* out;
-  template <class AnyWalker>
-  void on_event(const AnyWalker&, const Event& e) {
-    if (e.kind == EventKind::touchdown) out->touchdown_vy = e.state.vy;
-    if (e.kind == EventKind::takeoff) out->takeoff_angle = std::atan2(e.state.y, e.state.x - e.toe);
-  }
-};
-} // namespace detail
-
-template <class Walkers = Rk4Walkers>
-StrideEvents stride_events(const WalkSettings& settings, double energy, VloState z,
-                           const Walkers& walkers = {}) {
-  StrideEvents result;
-  WalkSettings one = settings;
-  one.goal = {1, 0};
-  auto walker = walkers(one, energy, z);
-  detail::StrideEventsObserver observer{&result};
-  result.status = walker.run(observer);
-  return result;
-}
+/// Where a touchdown's vertical velocity is this close to 0 [m/s], it is nearly tangential: a
+/// family that ends there ends for that reason, and a bifurcation curve ends there (its test
+/// function's gradient, from differences of the map's derivatives, which grow like 1/vy, is no
+/// longer resolved beyond).
+inline constexpr double kTangentialTouchdown = 1e-2;
 
 namespace detail {
 
@@ -253,15 +228,13 @@ Ending failure_ending(const Value& failure) {
 
 /// What the stride of a family's gait `g` at its end shows, if anything: its height at l0, or
 /// a touchdown that only just happens (and the sensitivity it causes).
-template <class Walkers>
-std::optional<Ending> end_diagnosis(const GaitValue& g, const Walkers& walkers) {
+inline std::optional<Ending> end_diagnosis(const GaitValue& g) {
   if (g.settings.model.leg_length - g.z.y < 1e-4) {
     return Ending{EndReason::reaches_l0, Status::running, "y* = " + format_number(g.z.y) + " m"};
   }
-  const StrideEvents events = stride_events(g.settings, g.energy, g.z, walkers);
-  if (events.status == Status::ok && std::fabs(events.touchdown_vy) < 1e-2) {
+  if (std::fabs(g.stride.touchdown_vy) < kTangentialTouchdown) {
     return Ending{EndReason::tangential_touchdown, Status::running,
-                  "vy = " + format_number(events.touchdown_vy) + " m/s at touchdown, |lambda| = " +
+                  "vy = " + format_number(g.stride.touchdown_vy) + " m/s at touchdown, |lambda| = " +
                       format_number(eigenpairs(g.map_jacobian).max_modulus)};
   }
   return std::nullopt;
@@ -269,10 +242,9 @@ std::optional<Ending> end_diagnosis(const GaitValue& g, const Walkers& walkers) 
 
 /// Why a family ends where no further step succeeded after its gait `last`: the diagnosis of
 /// `last`, with the failure it causes, else the failure.
-template <class Walkers>
-Ending family_ending(const GaitValue& failure, const GaitValue& last, const Walkers& walkers) {
+inline Ending family_ending(const GaitValue& failure, const GaitValue& last) {
   Ending e = failure_ending(failure);
-  if (std::optional<Ending> d = end_diagnosis(last, walkers)) {
+  if (std::optional<Ending> d = end_diagnosis(last)) {
     d->status = e.status;
     d->detail += "; " + e.words();
     return *d;
@@ -428,7 +400,7 @@ class FamilyTracer {
         return Step::stop;
       }
       if (const double m = eigenpairs(b.value.map_jacobian).max_modulus; m > kDivergingModulus) {
-        const std::optional<detail::Ending> d = detail::end_diagnosis(a.value, walkers_);
+        const std::optional<detail::Ending> d = detail::end_diagnosis(a.value);
         end_at(d ? *d
                  : detail::Ending{EndReason::diverges, Status::running,
                                   "|lambda| = " + detail::format_number(m)},
@@ -495,7 +467,7 @@ class FamilyTracer {
     const WalkEnd how = walk_curve(system, start, c, visit, failure);
     const Point& last = w.points.empty() ? start : w.points.back();
     const double last_s = w.arclength.empty() ? 0.0 : w.arclength.back();
-    if (how == WalkEnd::min_step) end_at(detail::family_ending(failure, last.value, walkers_), last, last_s);
+    if (how == WalkEnd::min_step) end_at(detail::family_ending(failure, last.value), last, last_s);
     if (how == WalkEnd::max_points) end_at({EndReason::max_points, Status::running, {}}, last, last_s);
     return w;
   }

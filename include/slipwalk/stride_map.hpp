@@ -45,6 +45,9 @@ struct Stride {
   /// where a family of gaits changes its sequence, these change.
   int touchdowns = 0;
   int takeoffs = 0;
+  /// Vertical velocity at the last touchdown [m/s]: near 0 the touchdown is nearly tangential,
+  /// and the map's derivatives grow like its inverse.
+  double touchdown_vy = 0.0;
 };
 
 namespace detail {
@@ -52,7 +55,10 @@ struct NextVlo {
   Stride* out;
   template <class AnyWalker>
   void on_event(const AnyWalker&, const Event& e) {
-    if (e.kind == EventKind::touchdown) ++out->touchdowns;
+    if (e.kind == EventKind::touchdown) {
+      ++out->touchdowns;
+      out->touchdown_vy = e.state.vy;
+    }
     if (e.kind == EventKind::takeoff) ++out->takeoffs;
     if (e.kind != EventKind::vlo) return;
     out->next = {e.state.y, e.state.vy};

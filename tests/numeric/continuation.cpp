@@ -251,6 +251,38 @@ TEST_CASE(
   }
 }
 
+TEST_CASE("A family through a sharp fold passes it once and goes on beyond it",
+          "[numeric][continuation][fold]") {
+  // At 800 J the symmetric family turns back at alpha = 1.0868 within some 1e-3 m of y*; a step
+  // whose hyperplane cuts both sides of the fold can land on the far side with its tangent
+  // pointing back, and the walk then retraced the family (its flips found twice, both ends the
+  // same). The chord's turn rejects such a step.
+  const WalkSettings s = map_at(1.15);
+  const FixedPoint g = refine_fixed_point(s, 800.0, VloState{0.9612, 0.0});
+  REQUIRE(g.converged);
+  FamilyOptions o;
+  o.min = kAlphaMin;
+  o.max = kAlphaMax;
+  FamilyTracer tracer(s, 800.0, o);
+  REQUIRE(tracer.follow(g.z) == 0);
+  const Families& f = tracer.families();
+  REQUIRE(f.branches.size() == 1);
+  const std::vector<Bifurcation> folds = of_kind(f, BifurcationKind::fold);
+  REQUIRE(folds.size() == 1);
+  CHECK(turns_back_at(f, folds[0]));
+  CHECK(of_kind(f, BifurcationKind::flip).size() == 2);
+  // Beyond the fold the family runs on to where its touchdown becomes tangential, not back.
+  const std::vector<Bifurcation> ends = of_kind(f, BifurcationKind::end);
+  REQUIRE(ends.size() == 2);
+  CHECK(ends[0].end != ends[1].end);
+  for (const Bifurcation& e : ends) {
+    if (e.end == EndReason::tangential_touchdown)
+      CHECK(e.at.parameter(Parameter::alpha) > folds[0].at.parameter(Parameter::alpha));
+  }
+  CHECK(std::any_of(ends.begin(), ends.end(),
+                    [](const Bifurcation& e) { return e.end == EndReason::tangential_touchdown; }));
+}
+
 TEST_CASE("A fold moves by less than 1e-8 in alpha when the continuation step is halved",
           "[numeric][continuation][fold]") {
   check_step_independence(at_810(1.0), at_810(0.5), BifurcationKind::fold);
@@ -423,4 +455,57 @@ TEST_CASE("Every point of a Neimark-Sacker curve in (alpha, E) satisfies its def
   }
   // A curve in two parameters: the energy changes along it.
   CHECK(lowest < energy - 1.0);
+}
+
+TEST_CASE(
+    "A fold curve in (alpha, E) that runs into a tangential touchdown ends there, through the second fold",
+    "[numeric][continuation][curves]") {
+  // The fold at 810 J near alpha = 1.2777 has a curve that turns in energy near 802 J and comes
+  // back to 810 J at the family's second fold near alpha = 1.3034, beside the family's end where
+  // its touchdown becomes tangential. Towards that end the test function varies over ever
+  // shorter distances; the curve ends where |vy| at touchdown falls to kTangentialTouchdown.
+  const Families& f = at_810(1.0);
+  std::vector<Bifurcation> folds = of_kind(f, BifurcationKind::fold);
+  const auto alpha_of = [](const Bifurcation& b) { return b.at.parameter(Parameter::alpha); };
+  const auto near = [&](double alpha) {
+    return *std::min_element(folds.begin(), folds.end(), [&](const Bifurcation& a, const Bifurcation& b) {
+      return std::fabs(alpha_of(a) - alpha) < std::fabs(alpha_of(b) - alpha);
+    });
+  };
+  const Bifurcation first = near(1.2777);
+  const Bifurcation second = near(1.3034);
+  REQUIRE(std::fabs(alpha_of(first) - 1.2777) < 1e-3);
+  REQUIRE(std::fabs(alpha_of(second) - 1.3034) < 1e-3);
+  const auto [settings, energy] = map_point(first.at);
+  ParameterBox box;
+  box.parameters = {Parameter::alpha, Parameter::energy};
+  box.min = {kAlphaMin, 800.0};
+  box.max = {kAlphaMax, 840.0};
+  CurveOptions o;
+  o.continuation.tolerance = 1e-9; // gait_atlas's with the variational Jacobian (atlas_options)
+  const std::optional<BoundaryCurve> curve = follow_curve(settings, energy, first, box, o);
+  REQUIRE(curve);
+  CHECK(static_cast<int>(curve->points.size()) < o.max_points);
+  INFO("ends " << end_reason_name(curve->ends[0]) << " | " << end_reason_name(curve->ends[1]) << ", "
+               << curve->points.size() << " points, from alpha = " << alpha_of(first));
+  const auto side = std::find(curve->ends.begin(), curve->ends.end(), EndReason::tangential_touchdown);
+  REQUIRE(side != curve->ends.end());
+  const GaitSample& end =
+      side == curve->ends.begin() ? curve->points.front().gait : curve->points.back().gait;
+  const auto [end_settings, end_energy] = map_point(end);
+  CHECK(std::fabs(std::fabs(stride(end_settings, end_energy, end.z).touchdown_vy) - kTangentialTouchdown) <
+        1e-8);
+  // Each point a fold, and the second fold lies on the curve (corrected onto it from the
+  // curve's interpolant at its alpha, within kSameFamily).
+  for (const CurveSample& p : curve->points) {
+    const GaitSample& g = p.gait;
+    INFO("alpha = " << g.parameter(Parameter::alpha) << ", E = " << g.parameter(Parameter::energy));
+    CHECK(fixed_point_residual(g) < 1e-9);
+    CHECK(std::fabs((jacobian_at(g) - Eigen::Matrix2d::Identity()).determinant()) < 1e-8);
+  }
+  const auto [second_settings, second_energy] = map_point(second.at);
+  const std::optional<BifurcationSystem<>> system =
+      curve_system(second_settings, second_energy, second, box, o);
+  REQUIRE(system);
+  CHECK(on_boundary_curve(*curve, *system, curve_unknowns(*system, second), o.continuation));
 }
