@@ -196,6 +196,15 @@ const Families& at_810(double step_scale) {
   return step_scale == 1.0 ? full : half;
 }
 
+/// The seed's range of alpha and energies [e_min, e_max] J.
+ParameterBox alpha_energy_box(double e_min, double e_max) {
+  ParameterBox box;
+  box.parameters = {Parameter::alpha, Parameter::energy};
+  box.min = {kAlphaMin, e_min};
+  box.max = {kAlphaMax, e_max};
+  return box;
+}
+
 /// The located alphas of `kind` on families of period one, in order.
 std::vector<double> alphas_of(const Families& f, BifurcationKind kind) {
   std::vector<double> out;
@@ -410,10 +419,7 @@ TEST_CASE("Every point of a Neimark-Sacker curve in (alpha, E) satisfies its def
   REQUIRE(!ns.empty());
   const Bifurcation& b = ns.front();
   const auto [settings, energy] = map_point(b.at);
-  ParameterBox box;
-  box.parameters = {Parameter::alpha, Parameter::energy};
-  box.min = {kAlphaMin, 830.0};
-  box.max = {kAlphaMax, 840.0};
+  const ParameterBox box = alpha_energy_box(830.0, 840.0);
   CurveOptions o;
   o.max_points = 30;
   const std::optional<BoundaryCurve> curve = follow_curve(settings, energy, b, box, o);
@@ -477,10 +483,7 @@ TEST_CASE(
   REQUIRE(std::fabs(alpha_of(first) - 1.2777) < 1e-3);
   REQUIRE(std::fabs(alpha_of(second) - 1.3034) < 1e-3);
   const auto [settings, energy] = map_point(first.at);
-  ParameterBox box;
-  box.parameters = {Parameter::alpha, Parameter::energy};
-  box.min = {kAlphaMin, 800.0};
-  box.max = {kAlphaMax, 840.0};
+  const ParameterBox box = alpha_energy_box(800.0, 840.0);
   CurveOptions o;
   o.continuation.tolerance = 1e-9; // gait_atlas's with the variational Jacobian (atlas_options)
   const std::optional<BoundaryCurve> curve = follow_curve(settings, energy, first, box, o);
