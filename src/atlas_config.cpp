@@ -4,29 +4,20 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <fstream>
 #include <functional>
 #include <numbers>
-#include <sstream>
 #include <vector>
 
 #include <slipwalk/io/config.hpp>
 #include <slipwalk/io/error.hpp>
 
+#include "toml_text.hpp"
+
 namespace slipwalk {
 namespace {
 
 std::string at_line(const std::string& source, const toml::node& node) {
-  return source + ":" + std::to_string(node.source().begin.line) + ": ";
-}
-
-std::string number_text(double v) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  std::string text = buffer;
-  if (text.find_first_of(".en") == std::string::npos) text += ".0";
-  return text;
+  return where(source, node.source()) + ": ";
 }
 
 std::string toml_string(std::string_view text) {
@@ -175,8 +166,7 @@ void read_table(const toml::table& table, const std::string& prefix, const std::
       continue;
     }
     const auto it = std::find_if(f.begin(), f.end(), [&](const Field& field) { return field.key == name; });
-    if (it == f.end())
-      throw Error(source + ":" + std::to_string(key.source().begin.line) + ": unknown key " + name);
+    if (it == f.end()) throw Error(where(source, key.source()) + ": unknown key " + name);
     it->read(spec, node, at_line(source, node));
   }
 }
@@ -235,23 +225,12 @@ std::string validate(const AtlasSpec& s) {
 }
 
 AtlasSpec parse_atlas_config(std::string_view text, const std::string& source, AtlasSpec spec) {
-  toml::table document;
-  try {
-    document = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    throw Error(source + ":" + std::to_string(e.source().begin.line) +
-                ": malformed TOML: " + std::string(e.description()));
-  }
-  read_table(document, "", fields(), spec, source);
+  read_table(parse_toml(text, source), "", fields(), spec, source);
   return spec;
 }
 
 AtlasSpec read_atlas_config(const std::string& path, AtlasSpec spec) {
-  std::ifstream in(path);
-  if (!in) throw Error("config file " + path + " cannot be read (missing?)");
-  std::stringstream content;
-  content << in.rdbuf();
-  return parse_atlas_config(content.str(), path, spec);
+  return parse_atlas_config(read_config_text(path), path, spec);
 }
 
 std::string to_toml(const AtlasSpec& spec) {

@@ -15,12 +15,15 @@
 
 #include <slipwalk/io/error.hpp>
 
+#include "toml_text.hpp"
+
 namespace slipwalk {
-namespace {
 
 std::string where(const std::string& source, const toml::source_region& region) {
   return source + ":" + std::to_string(region.begin.line);
 }
+
+namespace {
 
 /// The largest experiment text read, from a file or a file's `configuration` attribute [bytes]:
 /// ours are about 1 KB.
@@ -201,6 +204,8 @@ Setter extra_axis(std::optional<Axis>& a, const std::string& source) {
   };
 }
 
+} // namespace
+
 std::string number_text(double v) {
   char buffer[40];
   std::snprintf(buffer, sizeof buffer, "%.17g", v);
@@ -210,7 +215,14 @@ std::string number_text(double v) {
   return text;
 }
 
-} // namespace
+toml::table parse_toml(std::string_view text, const std::string& source) {
+  check_shape(text, source);
+  try {
+    return toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw Error(where(source, e.source()) + ": malformed TOML: " + std::string(e.description()));
+  }
+}
 
 Rules parse_rules(const std::string& name) {
   if (name == "physical") return Rules::physical;
@@ -219,13 +231,7 @@ Rules parse_rules(const std::string& name) {
 }
 
 ScanSpec parse_scan_config(std::string_view text, const std::string& source, ScanSpec spec) {
-  check_shape(text, source);
-  toml::table document;
-  try {
-    document = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    throw Error(where(source, e.source()) + ": malformed TOML: " + std::string(e.description()));
-  }
+  const toml::table document = parse_toml(text, source);
   const std::map<std::string, Setter> setters{
       {"rules",
        [&](const toml::node& n, const std::string& key) {
@@ -284,7 +290,7 @@ ScanSpec parse_scan_config(std::string_view text, const std::string& source, Sca
   return spec;
 }
 
-ScanSpec read_scan_config(const std::string& path, ScanSpec spec) {
+std::string read_config_text(const std::string& path) {
   // Non-blocking, so that a FIFO does not hang the open; then only a regular file of a bounded
   // size is read (not a directory, nor /dev/zero).
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
@@ -310,7 +316,11 @@ ScanSpec read_scan_config(const std::string& path, ScanSpec spec) {
     throw;
   }
   ::close(fd);
-  return parse_scan_config(text, path, spec);
+  return text;
+}
+
+ScanSpec read_scan_config(const std::string& path, ScanSpec spec) {
+  return parse_scan_config(read_config_text(path), path, spec);
 }
 
 std::string to_toml(const ScanSpec& s) {

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <string>
+#include <utility>
 
 #include "h5.hpp"
 #include "process.hpp"
@@ -87,6 +88,24 @@ TEST_CASE("gait_atlas refuses bad input in one line and touches no file", "[app]
     CHECK(r.err.find(c.says) != std::string::npos);
     CHECK(r.out.empty());
     CHECK(read_text(sentinel) == "precious");
+  }
+  SECTION("an experiment file that is no file, or nests too deeply for the TOML parser") {
+    // The scan's reader refused these already; the atlas's crashed on the second (toml++
+    // recursing once a dotted key's part) and read a directory as an empty experiment.
+    const std::string deep = (dir / "deep.toml").string();
+    std::string key = "a";
+    for (int i = 0; i < 60000; ++i) key += ".a";
+    write_text(deep, key + " = 1\n");
+    for (const auto& [config, says] : {std::pair{deep, std::string("nested too deeply")},
+                                       std::pair{dir.path().string(), std::string("is a directory")}}) {
+      const Run r =
+          run(kGaitAtlas + " --config " + config + " --energy 839 --alpha 1.15 --overwrite -o " + sentinel);
+      INFO("--config " << config << " -> exit " << r.exit_code << ", stderr: " << r.err);
+      CHECK(r.exit_code == 1);
+      CHECK(lines(r.err) == 1);
+      CHECK(r.err.find(says) != std::string::npos);
+      CHECK(read_text(sentinel) == "precious");
+    }
   }
   SECTION("an existing output without --overwrite") {
     const Run r = run(kGaitAtlas + " --energy 839 --alpha 1.15 -o " + sentinel);
