@@ -300,38 +300,29 @@ std::optional<BoundaryCurve> follow_curve(const WalkSettings& settings, double e
     const Point first = start;
     const auto margin = stability_margin(b.kind);
     const auto visit = [&](const Point& a, const Point& bpt, double step) {
-      const auto along = [&](const Point& p) { return s + a.tangent.dot(p.x - a.x); };
-      std::optional<Point> end;
-      bool unresolved = false; // a bound crossed but not located: retry a shorter step
-      const auto bound = [&](EndReason r, double fa, double fb, auto f) {
-        if (fb > 0.0) return;
-        auto p = bound_crossing(system, a, step, fa, fb, f, co);
-        if (!p) unresolved = true;
-        if (p && (!end || along(*p) < along(*end))) {
-          end = std::move(p);
-          why = {r, Status::running, {}};
-        }
-      };
+      FirstCrossing<BifurcationSystem<Walkers>, Value, EndReason> ends(system, a, step, co);
       for (int k = 0; k < 2; ++k) {
         const Eigen::Index i = q1 + k;
-        bound(EndReason::range_end, q_max[k] - a.x(i), q_max[k] - bpt.x(i),
-              [&](const Point& p) { return q_max[k] - p.x(i); });
-        bound(EndReason::range_start, a.x(i) - q_min[k], bpt.x(i) - q_min[k],
-              [&](const Point& p) { return p.x(i) - q_min[k]; });
+        ends.check(EndReason::range_end, q_max[k] - a.x(i), q_max[k] - bpt.x(i),
+                   [&](const Point& p) { return q_max[k] - p.x(i); });
+        ends.check(EndReason::range_start, a.x(i) - q_min[k], bpt.x(i) - q_min[k],
+                   [&](const Point& p) { return p.x(i) - q_min[k]; });
       }
-      bound(b.kind == BifurcationKind::neimark_sacker ? EndReason::strong_resonance
-            : b.kind == BifurcationKind::end          ? EndReason::end_unstable
-                                                      : EndReason::stops_bounding,
-            margin(a.value.gait.map_jacobian), margin(bpt.value.gait.map_jacobian),
-            [&](const Point& p) { return margin(p.value.gait.map_jacobian); });
+      ends.check(b.kind == BifurcationKind::neimark_sacker ? EndReason::strong_resonance
+                 : b.kind == BifurcationKind::end          ? EndReason::end_unstable
+                                                           : EndReason::stops_bounding,
+                 margin(a.value.gait.map_jacobian), margin(bpt.value.gait.map_jacobian),
+                 [&](const Point& p) { return margin(p.value.gait.map_jacobian); });
       const auto touchdown_margin = [](const Point& p) {
         return std::fabs(p.value.gait.stride.touchdown_vy) - kTangentialTouchdown;
       };
-      bound(EndReason::tangential_touchdown, touchdown_margin(a), touchdown_margin(bpt), touchdown_margin);
-      if (unresolved) return Step::shorter;
-      if (end) {
-        points.push_back(std::move(*end));
-        lengths.push_back(along(points.back()));
+      ends.check(EndReason::tangential_touchdown, touchdown_margin(a), touchdown_margin(bpt),
+                 touchdown_margin);
+      if (ends.unresolved()) return Step::shorter;
+      if (ends.point()) {
+        why = {ends.reason(), Status::running, {}};
+        points.push_back(std::move(*ends.point()));
+        lengths.push_back(s + ends.along(points.back()));
         return Step::stop;
       }
       if (points.size() > 2 && passes_through(a, bpt, first, kNearFamily)) {

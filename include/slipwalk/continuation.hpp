@@ -172,6 +172,47 @@ std::optional<CurvePoint<Value>> bound_crossing(const System& system, const Curv
   return locate_along(system, from, step, f_from, f_to, f, o);
 }
 
+/// The first of the bounds that a step from `from` of length `step` crosses, each bound
+/// f(point) > 0 inside and located on the curve by bound_crossing: where a walk ends within the
+/// step, and why (`Reason`). A bound crossed but not located makes the step unresolved: the
+/// walk then retries a shorter one rather than walk past the bound.
+template <ContinuationSystem System, class Value, class Reason>
+class FirstCrossing {
+ public:
+  FirstCrossing(const System& system, const CurvePoint<Value>& from, double step,
+                const ContinuationOptions& o)
+      : system_(system), from_(from), step_(step), o_(o) {}
+
+  /// The bound f, with f_from and f_to its values at the step's ends.
+  template <class F>
+  void check(Reason reason, double f_from, double f_to, F f) {
+    if (f_to > 0.0) return;
+    std::optional<CurvePoint<Value>> p = bound_crossing(system_, from_, step_, f_from, f_to, f, o_);
+    if (!p) {
+      unresolved_ = true;
+    } else if (!point_ || along(*p) < along(*point_)) {
+      point_ = std::move(p);
+      reason_ = reason;
+    }
+  }
+
+  bool unresolved() const { return unresolved_; }
+  /// The first crossing, if any bound was crossed, and its reason.
+  std::optional<CurvePoint<Value>>& point() { return point_; }
+  Reason reason() const { return reason_; }
+  /// Arclength of a point of the step from its start, along its start's tangent.
+  double along(const CurvePoint<Value>& p) const { return from_.tangent.dot(p.x - from_.x); }
+
+ private:
+  const System& system_;
+  const CurvePoint<Value>& from_;
+  double step_;
+  const ContinuationOptions& o_;
+  std::optional<CurvePoint<Value>> point_;
+  Reason reason_{};
+  bool unresolved_ = false;
+};
+
 namespace detail {
 
 /// The cubic Hermite interpolant of the curve between two of its points, at arclength

@@ -358,32 +358,22 @@ class FamilyTracer {
     };
     const Point& first = start;
     const auto visit = [&](const Point& a, const Point& b, double step) {
-      const auto along = [&](const Point& p) { return s + a.tangent.dot(p.x - a.x); };
       // Ends located on the curve (a bound of the parameter, y* at l0 or at the touchdown
       // height): the first crossed ends the walk.
-      std::optional<Point> end_point;
-      EndReason end_reason = EndReason::none;
-      bool unresolved = false; // a bound crossed but not located: retry a shorter step
-      const auto bound = [&](EndReason r, double fa, double fb, auto f) {
-        if (fb > 0.0) return;
-        auto p = bound_crossing(system, a, step, fa, fb, f, c);
-        if (!p) unresolved = true;
-        if (p && (!end_point || along(*p) < along(*end_point))) {
-          end_point = std::move(p);
-          end_reason = r;
-        }
-      };
-      bound(EndReason::range_end, q_max - q_of(a), q_max - q_of(b),
-            [&](const Point& p) { return q_max - q_of(p); });
-      bound(EndReason::range_start, q_of(a) - q_min, q_of(b) - q_min,
-            [&](const Point& p) { return q_of(p) - q_min; });
-      bound(EndReason::reaches_l0, height_margin(a), height_margin(b), height_margin);
+      FirstCrossing<GaitSystem<Walkers>, GaitValue, EndReason> ends(system, a, step, c);
+      const auto along = [&](const Point& p) { return s + ends.along(p); };
+      ends.check(EndReason::range_end, q_max - q_of(a), q_max - q_of(b),
+                 [&](const Point& p) { return q_max - q_of(p); });
+      ends.check(EndReason::range_start, q_of(a) - q_min, q_of(b) - q_min,
+                 [&](const Point& p) { return q_of(p) - q_min; });
+      ends.check(EndReason::reaches_l0, height_margin(a), height_margin(b), height_margin);
       // Below the touchdown height a VLO with vy <= 0 never touches down (its guard never
       // becomes positive); rising, it does, so that is no end.
       if (b.value.z.vy <= 0.0) {
-        bound(EndReason::reaches_touchdown, touchdown_margin(a), touchdown_margin(b), touchdown_margin);
+        ends.check(EndReason::reaches_touchdown, touchdown_margin(a), touchdown_margin(b), touchdown_margin);
       }
-      if (unresolved) return Step::shorter;
+      if (ends.unresolved()) return Step::shorter;
+      std::optional<Point>& end_point = ends.point();
       if (b.value.stride.touchdowns != touchdowns || b.value.stride.takeoffs != takeoffs) {
         end_at({EndReason::contact_sequence, Status::running,
                 std::to_string(b.value.stride.touchdowns) + " touchdowns, " +
@@ -450,7 +440,7 @@ class FamilyTracer {
       if (end_point) {
         w.points.push_back(*end_point);
         w.arclength.push_back(limit_s);
-        end_at({end_reason, Status::running, {}}, *end_point, limit_s);
+        end_at({ends.reason(), Status::running, {}}, *end_point, limit_s);
         return Step::stop;
       }
       // Closed on itself: the start lies within this step, on the curve.
