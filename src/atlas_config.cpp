@@ -166,7 +166,7 @@ void read_table(const toml::table& table, const std::string& prefix, const std::
       continue;
     }
     const auto it = std::find_if(f.begin(), f.end(), [&](const Field& field) { return field.key == name; });
-    if (it == f.end()) throw Error(where(source, key.source()) + ": unknown key " + name);
+    if (it == f.end()) throw Error(where(source, key.source()) + ": unknown key " + excerpt(name, 60));
     it->read(spec, node, at_line(source, node));
   }
 }
