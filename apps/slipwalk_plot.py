@@ -542,6 +542,9 @@ KIND_STYLE = {
     "neimark_sacker": ("tab:orange", "o"),
     "branch_point": ("tab:red", "^"),
     "end": ("grey", "x"),
+    # an end's curve, named by its end (curve_end)
+    "reaches_l0": ("grey", "x"),
+    "tangential_touchdown": ("tab:brown", "v"),
 }
 #: The seed report's two example gaits, (E [J], alpha [rad]), the first called stable, the second unstable.
 SEED_EXAMPLES = ((839.0, 1.068), (812.0, 1.236))
@@ -567,6 +570,7 @@ def plot_atlas_region(args):
         branches = atlas_group(f, "branches")
         curves = atlas_group(f, "curves")
         kind_names = flag_names(f["curves"]["curve_kind"])
+        end_names = flag_names(f["curves"]["curve_end"])
     fig = figure("atlas-region")
     ax = fig.add_subplot()
     stable = branches["stable"].astype(bool)
@@ -575,6 +579,8 @@ def plot_atlas_region(args):
     seen = set()
     for c, kind in enumerate(curves["curve_kind"]):
         name = kind_names[int(kind)]
+        if name == "end":
+            name = end_names[int(curves["curve_end"][c])]
         on = curves["curve_of_point"] == c
         colour, _ = KIND_STYLE.get(name, ("black", "."))
         ax.plot(curves[p1][on], curves[p2][on], "-", color=colour, linewidth=1.8,

@@ -254,9 +254,18 @@ void write_atlas_file(const std::string& path, const AtlasReport& r, const Prove
                                    each<std::int8_t>(c, [](const BoundaryCurve& x) { return x.family; }),
                                    "the kind of family whose bifurcation it is")
             .get());
+    flags_of_reasons(
+        file.variable<std::int8_t>("curves/curve_end", dc,
+                                   each<std::int8_t>(c, [](const BoundaryCurve& x) { return x.end; }),
+                                   "for an end's curve (curve_kind end), which end; none for the others")
+            .get());
     file.variable<std::int32_t>("curves/curve_origin", dc,
                                 each<std::int32_t>(c, [](const BoundaryCurve& x) { return x.origin; }),
-                                "the bifurcation (in the bifurcations group) it was started from");
+                                "the bifurcation (in the bifurcations group) it was started from, or -1");
+    file.variable<std::int32_t>(
+        "curves/curve_continues", dc,
+        each<std::int32_t>(c, [](const BoundaryCurve& x) { return x.continues; }),
+        "the curve at whose end it was started (it goes on with that curve's bound of stable gaits), or -1");
     flags_of_reasons(
         file.variable<std::int8_t>("curves/curve_start_reason", dc,
                                    each<std::int8_t>(c, [](const BoundaryCurve& x) { return x.ends[0]; }),
@@ -310,12 +319,15 @@ std::string atlas_summary(const AtlasReport& r) {
     const BoundaryCurve& c = r.atlas.curves[i];
     double worst = 0.0;
     for (const CurveSample& s : c.points) worst = std::max(worst, s.residual);
-    out += format(
-        "curve %zu: %s of the %s family (from bifurcation %d), %zu points, largest residual %.1e; ends: %s | "
-        "%s\n",
-        i, std::string(bifurcation_kind_name(c.kind)).c_str(),
-        std::string(family_kind_name(c.family)).c_str(), c.origin, c.points.size(), worst,
-        std::string(end_reason_name(c.ends[0])).c_str(), std::string(end_reason_name(c.ends[1])).c_str());
+    const std::string kind = c.kind == BifurcationKind::end
+                                 ? format("end (%s)", std::string(end_reason_name(c.end)).c_str())
+                                 : std::string(bifurcation_kind_name(c.kind));
+    const std::string from = c.continues >= 0 ? format("from curve %d's end", c.continues)
+                                              : format("from bifurcation %d", c.origin);
+    out += format("curve %zu: %s of the %s family (%s), %zu points, largest residual %.1e; ends: %s | %s\n",
+                  i, kind.c_str(), std::string(family_kind_name(c.family)).c_str(), from.c_str(),
+                  c.points.size(), worst, std::string(end_reason_name(c.ends[0])).c_str(),
+                  std::string(end_reason_name(c.ends[1])).c_str());
   }
   return out;
 }
@@ -358,12 +370,15 @@ std::string atlas_json(const AtlasReport& r) {
   for (std::size_t i = 0; i < r.atlas.curves.size(); ++i) {
     const BoundaryCurve& c = r.atlas.curves[i];
     out += i ? ",\n  " : "\n  ";
+    out += format("{\"kind\": \"%s\", ", std::string(bifurcation_kind_name(c.kind)).c_str());
+    if (c.kind == BifurcationKind::end) {
+      out += format("\"end_reason\": \"%s\", ", std::string(end_reason_name(c.end)).c_str());
+    }
     out += format(
-        "{\"kind\": \"%s\", \"family\": \"%s\", \"parameters\": [\"%s\", \"%s\"], \"origin\": %d, "
+        "\"family\": \"%s\", \"parameters\": [\"%s\", \"%s\"], \"origin\": %d, \"continues\": %d, "
         "\"ends\": [\"%s\", \"%s\"], \"points\": [",
-        std::string(bifurcation_kind_name(c.kind)).c_str(), std::string(family_kind_name(c.family)).c_str(),
-        std::string(parameter_name(c.parameters[0])).c_str(),
-        std::string(parameter_name(c.parameters[1])).c_str(), c.origin,
+        std::string(family_kind_name(c.family)).c_str(), std::string(parameter_name(c.parameters[0])).c_str(),
+        std::string(parameter_name(c.parameters[1])).c_str(), c.origin, c.continues,
         std::string(end_reason_name(c.ends[0])).c_str(), std::string(end_reason_name(c.ends[1])).c_str());
     for (std::size_t k = 0; k < c.points.size(); ++k) {
       out += k ? ", " : "";

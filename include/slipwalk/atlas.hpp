@@ -11,12 +11,16 @@
 /// them where they are born. Every fold, flip, Neimark-Sacker and branch point located on them
 /// that bounds stable gaits, and every end of a family of stable gaits at y* = l0, is then
 /// followed in (p1, p2) over the region (boundaries.hpp), unless it lies on a curve followed
-/// already: each curve is reported once. The lines run in parallel; the curves one after the
+/// already: each curve is reported once. Where a curve ends at another bound of stable gaits
+/// (it runs into an end of walking, or an end's curve meets a bifurcation), the curve of that
+/// bound goes on from its end. The lines run in parallel; the curves one after the
 /// other, each with its test function's differences in parallel; every result is the same for
 /// any number of threads.
 #include <algorithm>
+#include <complex>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #ifdef _OPENMP
@@ -145,33 +149,77 @@ inline bool starts_boundary(const Bifurcation& b) {
   return bounds_stable_gaits(b);
 }
 
+/// The starts of the curves that go on with curve c's bound of stable gaits beyond its end
+/// `side` (0 before its first point, 1 after its last), at that end's point, as bifurcations
+/// of c's family: where c runs into an end of walking (y* at l0, a tangential touchdown) while
+/// it bounds stable gaits (else it would have ended for that first), that end's curve; where
+/// the gaits on an end's curve stop being stable, the curve of the bifurcation there, which
+/// its eigenvalues tell: a complex pair on the unit circle, a Neimark-Sacker point; -1, a flip;
+/// +1, a fold, or on the symmetric family a branch point (the first whose system solves).
+inline std::vector<Bifurcation> continuing_starts(const BoundaryCurve& c, int side) {
+  const EndReason why = c.ends[static_cast<std::size_t>(side)];
+  if (c.points.empty()) return {};
+  Bifurcation b;
+  b.family = c.family;
+  b.at = side == 0 ? c.points.front().gait : c.points.back().gait;
+  const auto as = [&](BifurcationKind kind, EndReason end = EndReason::none) {
+    Bifurcation k = b;
+    k.kind = kind;
+    k.end = end;
+    return k;
+  };
+  if ((why == EndReason::tangential_touchdown || why == EndReason::reaches_l0) && c.end != why)
+    return {as(BifurcationKind::end, why)};
+  if (c.kind != BifurcationKind::end || why != EndReason::end_unstable) return {};
+  const std::complex<double> l = b.at.eigenvalues[0]; // the largest: the one on the unit circle
+  if (l.imag() != 0.0) return {as(BifurcationKind::neimark_sacker)};
+  if (l.real() < 0.0) return {as(BifurcationKind::flip)};
+  if (c.family == FamilyKind::symmetric)
+    return {as(BifurcationKind::fold), as(BifurcationKind::branch_point)};
+  return {as(BifurcationKind::fold)};
+}
+
 /// The curves over `box` of the bifurcations of `families` (located with map points `base`)
-/// that bound stable gaits; each curve once.
+/// that bound stable gaits, each followed by the curves that go on from its ends
+/// (continuing_starts); each curve once.
 template <class Walkers = Rk4Walkers>
 std::vector<BoundaryCurve> follow_boundaries(const Families& families, const WalkSettings& base,
                                              const ParameterBox& box, const CurveOptions& o,
                                              const AtlasProgress& progress = {},
                                              const Walkers& walkers = {}) {
   std::vector<BoundaryCurve> curves;
-  const auto n = static_cast<std::int64_t>(families.bifurcations.size());
-  for (std::int64_t i = 0; i < n; ++i) {
-    if (progress && !progress(i, n)) break;
-    const Bifurcation& b = families.bifurcations[i];
-    if (!starts_boundary(b)) continue;
+  // Follows b's curve unless it lies on one followed already; whether it was added.
+  const auto follow = [&](const Bifurcation& b, int origin, int continues) {
     const auto [settings, energy] = map_point_of(base, b.at);
     const std::optional<BifurcationSystem<Walkers>> probe =
         curve_system(settings, energy, b, box, o, walkers);
-    if (!probe) continue;
+    if (!probe) return false;
     const Eigen::VectorXd x = curve_unknowns(*probe, b);
     if (std::any_of(curves.begin(), curves.end(), [&](const BoundaryCurve& c) {
           return on_boundary_curve(c, *probe, x, o.continuation);
         })) {
-      continue;
+      return false;
     }
     std::optional<BoundaryCurve> c = follow_curve(settings, energy, b, box, o, walkers);
-    if (!c) continue;
-    c->origin = static_cast<int>(i);
+    if (!c) return false;
+    c->origin = origin;
+    c->continues = continues;
     curves.push_back(std::move(*c));
+    return true;
+  };
+  const auto n = static_cast<std::int64_t>(families.bifurcations.size());
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (progress && !progress(i, n)) break;
+    const Bifurcation& b = families.bifurcations[i];
+    if (!starts_boundary(b) || !follow(b, static_cast<int>(i), -1)) continue;
+    // The bound goes on from the curve's ends, and from theirs (each curve once, so this ends).
+    for (std::size_t k = curves.size() - 1; k < curves.size(); ++k) {
+      for (int side = 0; side < 2; ++side) {
+        for (const Bifurcation& t : continuing_starts(curves[k], side)) {
+          if (follow(t, -1, static_cast<int>(k))) break;
+        }
+      }
+    }
   }
   return curves;
 }

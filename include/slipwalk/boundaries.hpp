@@ -18,9 +18,20 @@
 ///   branch_point    d . (g, k) = 0,  beta = 0
 ///
 /// (flips and Neimark-Sacker points of the symmetric family with their determinants as above),
-/// and where a family of stable gaits ends as y* reaches l0, the end's curve:
+/// and the curves of two ends of walking: where a family of stable gaits ends as y* reaches
+/// l0 (to within kLegLengthMargin), and where the touchdown becomes nearly tangential (|vy| at
+/// touchdown down to kTangentialTouchdown) beside stable gaits, the end's curve:
 ///
-///   end             fixed-point residual = 0,  l0 - y = 0
+///   end (reaches_l0)            fixed-point residual = 0,  l0 - kLegLengthMargin - y = 0
+///   end (tangential_touchdown)  fixed-point residual = 0,  |vy_touchdown| - kTangentialTouchdown = 0
+///
+/// An end's curve goes on from a curve that reaches that end of walking while it bounds stable
+/// gaits (a fold curve that runs into a tangential touchdown, say; atlas.hpp): the stable gaits
+/// beside it then end there, and the end's curve is that edge of the region, up to where its
+/// gaits stop being stable. A touchdown curve lies beside the touchdown that is exactly
+/// tangential, where the map's derivatives diverge and no curve can be followed: 1e-2 m/s at
+/// touchdown is a fall of 5e-6 m from the apex (at 810 J the family reaches it 8e-5 rad in
+/// alpha before its end, where |vy| is 2e-5 m/s).
 ///
 /// The period-two family's with J = d(P o P)/dz. The gradient of the test function, whose
 /// entries are second derivatives of P, comes from forward differences of the test function
@@ -30,10 +41,11 @@
 /// sign from one point to the next.
 ///
 /// A curve is followed both ways from its start until it leaves the parameter box (located
-/// on its edge), a stride fails, it stops bounding stable gaits, its touchdown becomes nearly
-/// tangential (|vy| at touchdown down to kTangentialTouchdown, located: closer, the map's
-/// derivatives grow like 1/vy and the test function varies over ever shorter distances, so
-/// that the walk would only crawl on), or it closes on itself.
+/// on its edge), a stride fails, it stops bounding stable gaits, it reaches an end of walking
+/// (y* at l0, or a touchdown that becomes nearly tangential, |vy| at touchdown down to
+/// kTangentialTouchdown: closer, the map's derivatives grow like 1/vy and the test function
+/// varies over ever shorter distances, so that the walk would only crawl on; each located, and
+/// an end's curve lies on its own), or it closes on itself.
 /// A Neimark-Sacker curve stops where its pair becomes real (a 1:1 or 1:2 resonance, where it
 /// meets a fold or flip curve); a fold, branch-point or flip curve where the other eigenvalue,
 /// det(J) or -det(J), leaves the unit circle (a gait on either side of the curve is then
@@ -67,13 +79,15 @@ struct CurveSample {
 /// A bifurcation curve in two parameters.
 struct BoundaryCurve {
   BifurcationKind kind = BifurcationKind::fold;
+  EndReason end = EndReason::none; ///< for an end's curve: which end
   FamilyKind family = FamilyKind::symmetric;
   std::array<Parameter, 2> parameters{Parameter::alpha, Parameter::energy};
   std::vector<CurveSample> points; ///< in order of arclength
   /// Why the curve ends before its first and after its last point.
   std::array<EndReason, 2> ends{EndReason::none, EndReason::none};
   std::array<Status, 2> end_status{Status::running, Status::running}; ///< where a stride fails
-  int origin = -1;                ///< the bifurcation it was started from (an index of the caller's)
+  int origin = -1;                ///< the bifurcation it was started from (an index of the caller's), else -1
+  int continues = -1;             ///< the curve at whose end it was started (the caller's index), else -1
   std::vector<Eigen::VectorXd> x; ///< the unknowns at the points
   std::vector<Eigen::VectorXd> tangents;
 };
@@ -101,6 +115,7 @@ template <class Walkers = Rk4Walkers>
 struct BifurcationSystem {
   GaitSystem<Walkers> gait; ///< with both parameters free
   BifurcationKind kind = BifurcationKind::fold;
+  EndReason end = EndReason::none; ///< for an end: reaches_l0 or tangential_touchdown
   double difference_step = 1e-5;
   /// The symmetric family's normal is oriented along this (moved along the curve by the walk).
   mutable Eigen::VectorXd reference;
@@ -117,7 +132,9 @@ struct BifurcationSystem {
   Eigen::Index size() const { return gait.size(); }
 
   double test(const GaitValue& v) const {
-    if (kind == BifurcationKind::end) return v.settings.model.leg_length - v.z.y;
+    if (kind == BifurcationKind::end) {
+      return end == EndReason::tangential_touchdown ? tangential_margin(v) : height_margin(v);
+    }
     if (gait.kind == FamilyKind::symmetric &&
         (kind == BifurcationKind::fold || kind == BifurcationKind::branch_point)) {
       const SymmetricNormal s = symmetric_normal(v, reference);
@@ -226,6 +243,7 @@ std::optional<BifurcationSystem<Walkers>> curve_system(const WalkSettings& setti
   BifurcationSystem<Walkers> system{
       {settings, energy, b.family, {box.parameters[0], box.parameters[1]}, o.derivatives, walkers},
       b.kind,
+      b.kind == BifurcationKind::end ? b.end : EndReason::none,
       o.difference_step,
       {}};
   if (b.family == FamilyKind::symmetric) {
@@ -239,14 +257,19 @@ std::optional<BifurcationSystem<Walkers>> curve_system(const WalkSettings& setti
 }
 
 /// Whether the unknowns x of a bifurcation lie on `curve`, `system` being the bifurcation's own
-/// curve system: the curve's point at x's coordinate, corrected onto the curve from its
-/// interpolant there (where that is within kNearFamily of x), is within kSameFamily of x.
+/// curve system: x is within kSameFamily of one of the curve's ends (where curves that go on
+/// from each other meet, each end located on its own bound), or the curve's point at x's
+/// coordinate, corrected onto the curve from its interpolant there (where that is within
+/// kNearFamily of x), is within kSameFamily of x.
 template <class Walkers>
 bool on_boundary_curve(const BoundaryCurve& curve, const BifurcationSystem<Walkers>& system,
                        const Eigen::VectorXd& x, const ContinuationOptions& o) {
-  if (curve.kind != system.kind || curve.family != system.gait.kind || curve.x.empty() ||
-      curve.x[0].size() != x.size())
+  if (curve.kind != system.kind || curve.end != system.end || curve.family != system.gait.kind ||
+      curve.x.empty() || curve.x[0].size() != x.size())
     return false;
+  for (const Eigen::VectorXd* end : {&curve.x.front(), &curve.x.back()}) {
+    if ((*end - x).cwiseAbs().maxCoeff() < kSameFamily) return true;
+  }
   for (const auto& [near, c] : detail::curve_near(curve.x, curve.tangents, x.size() - 2, x, kNearFamily)) {
     Eigen::VectorXd fix = Eigen::VectorXd::Zero(x.size());
     fix(c) = 1.0;
@@ -256,7 +279,7 @@ bool on_boundary_curve(const BoundaryCurve& curve, const BifurcationSystem<Walke
   return false;
 }
 
-/// Follows the curve of bifurcation `b` (not an end) over `box` from the map point
+/// Follows the curve of bifurcation `b` over `box` from the map point
 /// (settings, energy) where b was located; none where its defining system cannot be solved
 /// there. Deterministic for any number of threads.
 template <class Walkers = Rk4Walkers>
@@ -279,6 +302,7 @@ std::optional<BoundaryCurve> follow_curve(const WalkSettings& settings, double e
 
   BoundaryCurve curve;
   curve.kind = b.kind;
+  curve.end = system.end;
   curve.family = b.family;
   curve.parameters = box.parameters;
   const std::array<double, 2> q_min{box.min[0] / continuation_scale(box.parameters[0]),
@@ -313,16 +337,23 @@ std::optional<BoundaryCurve> follow_curve(const WalkSettings& settings, double e
                                                            : EndReason::stops_bounding,
                  margin(a.value.gait.map_jacobian), margin(bpt.value.gait.map_jacobian),
                  [&](const Point& p) { return margin(p.value.gait.map_jacobian); });
-      const auto touchdown_margin = [](const Point& p) {
-        return std::fabs(p.value.gait.stride.touchdown_vy) - kTangentialTouchdown;
+      // The ends of walking, where the curve is not that end's own.
+      const auto edge = [&](EndReason reason, double (*margin)(const GaitValue&)) {
+        if (system.end == reason) return;
+        const auto f = [margin](const Point& p) { return margin(p.value.gait); };
+        ends.check(reason, f(a), f(bpt), f);
       };
-      ends.check(EndReason::tangential_touchdown, touchdown_margin(a), touchdown_margin(bpt),
-                 touchdown_margin);
+      edge(EndReason::tangential_touchdown, tangential_margin);
+      edge(EndReason::reaches_l0, height_margin);
       if (ends.unresolved()) return Step::shorter;
       if (ends.point()) {
         why = {ends.reason(), Status::running, {}};
-        points.push_back(std::move(*ends.point()));
-        lengths.push_back(s + ends.along(points.back()));
+        // A walk that starts on the bound (a curve that goes on from another's end, the wrong
+        // way) ends at its start, which is a point already.
+        if (const double along = ends.along(*ends.point()); along > 0.0) {
+          points.push_back(std::move(*ends.point()));
+          lengths.push_back(s + along);
+        }
         return Step::stop;
       }
       if (points.size() > 2 && passes_through(a, bpt, first, kNearFamily)) {

@@ -152,6 +152,22 @@ struct Families {
 /// longer resolved beyond).
 inline constexpr double kTangentialTouchdown = 1e-2;
 
+/// A family ends, and an end's curve lies, where y* is this far below l0 [m]: a stride from a
+/// VLO above l0 fails at once (jumped), so that the map's differences need room beside the
+/// edge, which lies within this of it (6e-6 rad in alpha at 840 J).
+inline constexpr double kLegLengthMargin = 1e-6;
+
+/// l0 - kLegLengthMargin - y* of a gait: positive below the edge at y* = l0.
+inline double height_margin(const GaitValue& v) {
+  return v.settings.model.leg_length - kLegLengthMargin - v.z.y;
+}
+
+/// |vy| at the touchdown of a gait's stride less kTangentialTouchdown: positive where the
+/// touchdown is not nearly tangential.
+inline double tangential_margin(const GaitValue& v) {
+  return std::fabs(v.stride.touchdown_vy) - kTangentialTouchdown;
+}
+
 namespace detail {
 
 using GaitPoint = CurvePoint<GaitValue>;
@@ -232,7 +248,7 @@ inline std::optional<Ending> end_diagnosis(const GaitValue& g) {
   if (g.settings.model.leg_length - g.z.y < 1e-4) {
     return Ending{EndReason::reaches_l0, Status::running, "y* = " + format_number(g.z.y) + " m"};
   }
-  if (std::fabs(g.stride.touchdown_vy) < kTangentialTouchdown) {
+  if (tangential_margin(g) < 0.0) {
     return Ending{EndReason::tangential_touchdown, Status::running,
                   "vy = " + format_number(g.stride.touchdown_vy) + " m/s at touchdown, |lambda| = " +
                       format_number(eigenpairs(g.map_jacobian).max_modulus)};
@@ -352,7 +368,7 @@ class FamilyTracer {
     };
     const auto q_of = [qi](const Point& p) { return p.x(qi); };
     const auto tangent_q = [qi](const Point& p) { return p.tangent(qi); };
-    const auto height_margin = [](const Point& p) { return p.value.settings.model.leg_length - p.value.z.y; };
+    const auto height = [](const Point& p) { return height_margin(p.value); };
     const auto touchdown_margin = [](const Point& p) {
       return p.value.z.y - p.value.settings.model.leg_length * std::sin(p.value.settings.touchdown_angle);
     };
@@ -366,7 +382,7 @@ class FamilyTracer {
                  [&](const Point& p) { return q_max - q_of(p); });
       ends.check(EndReason::range_start, q_of(a) - q_min, q_of(b) - q_min,
                  [&](const Point& p) { return q_of(p) - q_min; });
-      ends.check(EndReason::reaches_l0, height_margin(a), height_margin(b), height_margin);
+      ends.check(EndReason::reaches_l0, height(a), height(b), height);
       // Below the touchdown height a VLO with vy <= 0 never touches down (its guard never
       // becomes positive); rising, it does, so that is no end.
       if (b.value.z.vy <= 0.0) {

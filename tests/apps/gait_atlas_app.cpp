@@ -55,6 +55,8 @@ TEST_CASE("gait_atlas --region writes a file with branches, bifurcations and cur
   CHECK(file.string_attribute("command_line").find("--region alpha,energy") != std::string::npos);
   for (const char* group : {"branches", "bifurcations", "curves"}) CHECK(file.has(group));
   CHECK(file.shape("branches/y")[0] > 0);
+  // Which end an end's curve follows, and the curve at whose end a curve goes on.
+  for (const char* name : {"curves/curve_end", "curves/curve_continues"}) CHECK(file.has(name));
   CHECK(r.out.find("wrote " + out) != std::string::npos);
 }
 

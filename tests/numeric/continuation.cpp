@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include <slipwalk/atlas.hpp>
 #include <slipwalk/boundaries.hpp>
 #include <slipwalk/families.hpp>
 #include <slipwalk/fixed_points.hpp>
@@ -464,7 +465,8 @@ TEST_CASE("Every point of a Neimark-Sacker curve in (alpha, E) satisfies its def
 }
 
 TEST_CASE(
-    "A fold curve in (alpha, E) that runs into a tangential touchdown ends there, through the second fold",
+    "A fold curve in (alpha, E) that runs into a tangential touchdown ends there, through the second fold; "
+    "the touchdown's curve goes on to a Neimark-Sacker point",
     "[numeric][continuation][curves]") {
   // The fold at 810 J near alpha = 1.2777 has a curve that turns in energy near 802 J and comes
   // back to 810 J at the family's second fold near alpha = 1.3034, beside the family's end where
@@ -511,4 +513,99 @@ TEST_CASE(
       curve_system(second_settings, second_energy, second, box, o);
   REQUIRE(system);
   CHECK(on_boundary_curve(*curve, *system, curve_unknowns(*system, second), o.continuation));
+
+  // The stable gaits beside the fold curve's end end there too, where their touchdown becomes
+  // tangential: the touchdown's curve goes on from it at |vy| = kTangentialTouchdown while its
+  // gaits are stable, up to where they stop being so.
+  const std::vector<Bifurcation> next = continuing_starts(*curve, side == curve->ends.begin() ? 0 : 1);
+  REQUIRE(next.size() == 1);
+  CHECK(next[0].kind == BifurcationKind::end);
+  CHECK(next[0].end == EndReason::tangential_touchdown);
+  const std::optional<BoundaryCurve> touchdown = follow_curve(end_settings, end_energy, next[0], box, o);
+  REQUIRE(touchdown);
+  REQUIRE(touchdown->points.size() > 3);
+  CHECK(touchdown->kind == BifurcationKind::end);
+  CHECK(touchdown->end == EndReason::tangential_touchdown);
+  CHECK(touchdown->ends == std::array{EndReason::end_unstable, EndReason::end_unstable});
+  double low = end_energy;
+  double high = end_energy;
+  for (std::size_t i = 0; i < touchdown->points.size(); ++i) {
+    const GaitSample& g = touchdown->points[i].gait;
+    const auto [s, e] = map_point(g);
+    INFO("alpha = " << g.parameter(Parameter::alpha) << ", E = " << e);
+    CHECK(fixed_point_residual(g) < 1e-9);
+    CHECK(std::fabs(std::fabs(stride(s, e, g.z).touchdown_vy) - kTangentialTouchdown) < 1e-8);
+    const double modulus = eigenpairs(jacobian_at(g)).max_modulus;
+    if (i == 0 || i + 1 == touchdown->points.size()) {
+      CHECK(std::fabs(modulus - 1.0) < 1e-8);
+    } else {
+      CHECK(modulus < 1.0);
+    }
+    low = std::min(low, e);
+    high = std::max(high, e);
+  }
+  // One end is the fold curve's (an eigenvalue +1), the other a Neimark-Sacker point (a complex
+  // pair on the unit circle), whose curve goes on from it.
+  const GaitSample& far =
+      std::fabs(touchdown->points.front().gait.parameter(Parameter::energy) - end_energy) >
+              std::fabs(touchdown->points.back().gait.parameter(Parameter::energy) - end_energy)
+          ? touchdown->points.front().gait
+          : touchdown->points.back().gait;
+  const Eigen::Matrix2d j = jacobian_at(far);
+  CHECK(std::fabs(j.determinant() - 1.0) < 1e-8);
+  CHECK(complex_pair(j));
+  CHECK(high - low > 1.0);
+  const int far_side = &far == &touchdown->points.front().gait ? 0 : 1;
+  const std::vector<Bifurcation> after = continuing_starts(*touchdown, far_side);
+  REQUIRE(after.size() == 1);
+  CHECK(after[0].kind == BifurcationKind::neimark_sacker);
+}
+
+TEST_CASE(
+    "A family of stable gaits that reaches l0 ends 1e-6 below it, located, and so does the end's curve, "
+    "up to where its gaits stop being stable",
+    "[numeric][continuation][curves]") {
+  // At 839 J the symmetric family's stable gaits reach l0 near alpha = 1.19 (a stride from above
+  // l0 fails at once, so the end lies kLegLengthMargin below it).
+  const Families& f = at_839(1.0);
+  const auto it = std::find_if(f.bifurcations.begin(), f.bifurcations.end(), [](const Bifurcation& b) {
+    return b.kind == BifurcationKind::end && b.end == EndReason::reaches_l0 && b.at.stable;
+  });
+  REQUIRE(it != f.bifurcations.end());
+  const Bifurcation& b = *it;
+  const double l0 = ModelParameters{}.leg_length;
+  INFO("end at alpha = " << b.at.parameter(Parameter::alpha) << ", y* = " << b.at.z.y);
+  CHECK(std::fabs(b.at.z.y - (l0 - kLegLengthMargin)) < 1e-9);
+  CHECK(fixed_point_residual(b.at) < 1e-9);
+  CHECK(starts_boundary(b));
+
+  const auto [settings, energy] = map_point(b.at);
+  const ParameterBox box = alpha_energy_box(800.0, 840.0);
+  CurveOptions o;
+  o.continuation.tolerance = 1e-9; // gait_atlas's (atlas_options)
+  const std::optional<BoundaryCurve> curve = follow_curve(settings, energy, b, box, o);
+  REQUIRE(curve);
+  REQUIRE(curve->points.size() > 3);
+  INFO("ends " << end_reason_name(curve->ends[0]) << " | " << end_reason_name(curve->ends[1]) << ", "
+               << curve->points.size() << " points");
+  double low = energy;
+  for (const CurveSample& p : curve->points) {
+    const GaitSample& g = p.gait;
+    INFO("alpha = " << g.parameter(Parameter::alpha) << ", E = " << g.parameter(Parameter::energy));
+    CHECK(fixed_point_residual(g) < 1e-9);
+    CHECK(std::fabs(g.z.y - (l0 - kLegLengthMargin)) < 1e-9);
+    low = std::min(low, g.parameter(Parameter::energy));
+  }
+  CHECK(low < energy - 1.0);
+  // Where its gaits stop being stable, an eigenvalue reaches +1 (it meets the branch-point
+  // curve), and the curves of a fold and a branch point are tried from there.
+  const auto unstable = std::find(curve->ends.begin(), curve->ends.end(), EndReason::end_unstable);
+  REQUIRE(unstable != curve->ends.end());
+  const int side = unstable == curve->ends.begin() ? 0 : 1;
+  const GaitSample& end = side == 0 ? curve->points.front().gait : curve->points.back().gait;
+  CHECK(std::fabs((jacobian_at(end) - Eigen::Matrix2d::Identity()).determinant()) < 1e-8);
+  const std::vector<Bifurcation> next = continuing_starts(*curve, side);
+  REQUIRE(next.size() == 2);
+  CHECK(next[0].kind == BifurcationKind::fold);
+  CHECK(next[1].kind == BifurcationKind::branch_point);
 }
