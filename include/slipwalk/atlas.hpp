@@ -155,7 +155,8 @@ inline bool starts_boundary(const Bifurcation& b) {
 /// it bounds stable gaits (else it would have ended for that first), that end's curve; where
 /// the gaits on an end's curve stop being stable, the curve of the bifurcation there, which
 /// its eigenvalues tell: a complex pair on the unit circle, a Neimark-Sacker point; -1, a flip;
-/// +1, a fold, or on the symmetric family a branch point (the first whose system solves).
+/// +1, a fold, or on the symmetric family a branch point (the first whose system solves), as
+/// where an asymmetric gait meets the symmetric family.
 inline std::vector<Bifurcation> continuing_starts(const BoundaryCurve& c, int side) {
   const EndReason why = c.ends[static_cast<std::size_t>(side)];
   if (c.points.empty()) return {};
@@ -174,6 +175,14 @@ inline std::vector<Bifurcation> continuing_starts(const BoundaryCurve& c, int si
   const std::complex<double> l = b.at.eigenvalues[0]; // the largest: the one on the unit circle
   if (l.imag() != 0.0) return {as(BifurcationKind::neimark_sacker)};
   if (l.real() < 0.0) return {as(BifurcationKind::flip)};
+  if (c.family == FamilyKind::asymmetric && std::fabs(b.at.z.vy) < kNearFamily) {
+    // An asymmetric gait at +1 next to vy = 0 is where its family meets the symmetric one: a
+    // branch point of that family.
+    Bifurcation branch = as(BifurcationKind::branch_point);
+    branch.family = FamilyKind::symmetric;
+    branch.at.z.vy = 0.0;
+    return {branch};
+  }
   if (c.family == FamilyKind::symmetric)
     return {as(BifurcationKind::fold), as(BifurcationKind::branch_point)};
   return {as(BifurcationKind::fold)};
@@ -188,35 +197,44 @@ std::vector<BoundaryCurve> follow_boundaries(const Families& families, const Wal
                                              const AtlasProgress& progress = {},
                                              const Walkers& walkers = {}) {
   std::vector<BoundaryCurve> curves;
-  // Follows b's curve unless it lies on one followed already; whether it was added.
+  enum class Followed { added, known, unsolved };
+  // Follows b's curve unless it lies on one followed already.
   const auto follow = [&](const Bifurcation& b, int origin, int continues) {
     const auto [settings, energy] = map_point_of(base, b.at);
     const std::optional<BifurcationSystem<Walkers>> probe =
         curve_system(settings, energy, b, box, o, walkers);
-    if (!probe) return false;
-    const Eigen::VectorXd x = curve_unknowns(*probe, b);
+    if (!probe) return Followed::unsolved;
+    // b's point corrected onto its curve with p2 fixed, as follow_curve starts: a point that
+    // was located on another bound (a curve's end) lies on the curve only to that bound's
+    // tolerance.
+    Eigen::VectorXd x = curve_unknowns(*probe, b);
+    Eigen::VectorXd fix = Eigen::VectorXd::Zero(x.size());
+    fix(x.size() - 1) = 1.0;
+    const auto start = correct(*probe, x, x, fix, o.continuation);
+    if (!start) return Followed::unsolved;
+    x = start->first;
     if (std::any_of(curves.begin(), curves.end(), [&](const BoundaryCurve& c) {
           return on_boundary_curve(c, *probe, x, o.continuation);
         })) {
-      return false;
+      return Followed::known;
     }
     std::optional<BoundaryCurve> c = follow_curve(settings, energy, b, box, o, walkers);
-    if (!c) return false;
+    if (!c) return Followed::unsolved;
     c->origin = origin;
     c->continues = continues;
     curves.push_back(std::move(*c));
-    return true;
+    return Followed::added;
   };
   const auto n = static_cast<std::int64_t>(families.bifurcations.size());
   for (std::int64_t i = 0; i < n; ++i) {
     if (progress && !progress(i, n)) break;
     const Bifurcation& b = families.bifurcations[i];
-    if (!starts_boundary(b) || !follow(b, static_cast<int>(i), -1)) continue;
+    if (!starts_boundary(b) || follow(b, static_cast<int>(i), -1) != Followed::added) continue;
     // The bound goes on from the curve's ends, and from theirs (each curve once, so this ends).
     for (std::size_t k = curves.size() - 1; k < curves.size(); ++k) {
       for (int side = 0; side < 2; ++side) {
         for (const Bifurcation& t : continuing_starts(curves[k], side)) {
-          if (follow(t, -1, static_cast<int>(k))) break;
+          if (follow(t, -1, static_cast<int>(k)) != Followed::unsolved) break;
         }
       }
     }

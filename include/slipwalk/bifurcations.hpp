@@ -63,7 +63,7 @@ enum class EndReason : std::int8_t {
   none = 0,                 ///< not an end: a bifurcation
   range_start = 1,          ///< a parameter reaches the start of its range
   range_end = 2,            ///< a parameter reaches the end of its range
-  reaches_l0 = 3,           ///< y* reaches l0: the stance leg is at rest length at the VLO
+  reaches_l0 = 3,           ///< the stance leg reaches l0: at the VLO (y* = l0), or within the stride
   reaches_touchdown = 4,    ///< y* reaches l0 sin(alpha) with vy* <= 0: below it, no touchdown
   stride_fails = 5,         ///< a stride fails (its status says how)
   stencil_fails = 6,        ///< a stride of the derivatives' difference stencil fails
@@ -134,7 +134,9 @@ constexpr std::string_view end_reason_text(EndReason r) {
   case EndReason::none: return "";
   case EndReason::range_start: return "the parameter reaches the start of its range";
   case EndReason::range_end: return "the parameter reaches the end of its range";
-  case EndReason::reaches_l0: return "y* reaches l0";
+  case EndReason::reaches_l0:
+    return "the stance leg reaches l0 (at the VLO, y* = l0, or within the stride, where beyond it the leg "
+           "would leave the ground: flight)";
   case EndReason::reaches_touchdown: return "y* reaches the touchdown height l0 sin(alpha) with vy* <= 0";
   case EndReason::stride_fails: return "a stride fails";
   case EndReason::stencil_fails: return "a stride of the derivatives' difference stencil fails";

@@ -18,11 +18,13 @@
 ///   branch_point    d . (g, k) = 0,  beta = 0
 ///
 /// (flips and Neimark-Sacker points of the symmetric family with their determinants as above),
-/// and the curves of two ends of walking: where a family of stable gaits ends as y* reaches
-/// l0 (to within kLegLengthMargin), and where the touchdown becomes nearly tangential (|vy| at
-/// touchdown down to kTangentialTouchdown) beside stable gaits, the end's curve:
+/// and the curves of two ends of walking: where a family of stable gaits ends as its stance leg
+/// reaches l0 (its longest over the stride, l_max, at a VLO or within the stride, to within
+/// kLegLengthMargin; families.hpp's stance_margin), and where the touchdown becomes nearly
+/// tangential (|vy| at touchdown down to kTangentialTouchdown) beside stable gaits, the end's
+/// curve:
 ///
-///   end (reaches_l0)            fixed-point residual = 0,  l0 - kLegLengthMargin - y = 0
+///   end (reaches_l0)            fixed-point residual = 0,  l0 - kLegLengthMargin - l_max = 0
 ///   end (tangential_touchdown)  fixed-point residual = 0,  |vy_touchdown| - kTangentialTouchdown = 0
 ///
 /// An end's curve goes on from a curve that reaches that end of walking while it bounds stable
@@ -42,7 +44,7 @@
 ///
 /// A curve is followed both ways from its start until it leaves the parameter box (located
 /// on its edge), a stride fails, it stops bounding stable gaits, it reaches an end of walking
-/// (y* at l0, or a touchdown that becomes nearly tangential, |vy| at touchdown down to
+/// (the stance leg at l0, or a touchdown that becomes nearly tangential, |vy| at touchdown down to
 /// kTangentialTouchdown: closer, the map's derivatives grow like 1/vy and the test function
 /// varies over ever shorter distances, so that the walk would only crawl on; each located, and
 /// an end's curve lies on its own), or it closes on itself.
@@ -133,7 +135,7 @@ struct BifurcationSystem {
 
   double test(const GaitValue& v) const {
     if (kind == BifurcationKind::end) {
-      return end == EndReason::tangential_touchdown ? tangential_margin(v) : height_margin(v);
+      return end == EndReason::tangential_touchdown ? tangential_margin(v) : stance_margin(gait, v);
     }
     if (gait.kind == FamilyKind::symmetric &&
         (kind == BifurcationKind::fold || kind == BifurcationKind::branch_point)) {
@@ -148,6 +150,7 @@ struct BifurcationSystem {
     // only the symmetric tests need dP/dq at the moved points too.
     const Eigen::Index n = size();
     std::vector<GaitValue> values(n + 1);
+    std::vector<double> tests(n + 1);
     GaitSystem<Walkers> moved = gait;
     moved.parameter_derivatives = gait.kind == FamilyKind::symmetric;
 #pragma omp parallel for schedule(dynamic, 1) if (!omp_in_parallel_region())
@@ -159,6 +162,7 @@ struct BifurcationSystem {
         xi(i - 1) += difference_step;
         values[i] = moved.evaluate(xi);
       }
+      if (values[i].ok) tests[i] = test(values[i]); // some take a stride of their own
     }
     Value v;
     v.gait = values[0];
@@ -169,13 +173,13 @@ struct BifurcationSystem {
         return v;
       }
     }
-    v.test = test(values[0]);
+    v.test = tests[0];
     const Eigen::Index m = values[0].residual.size();
     v.residual.resize(m + 1);
     v.residual << values[0].residual, v.test;
     v.jacobian.resize(m + 1, n);
     v.jacobian.topRows(m) = values[0].jacobian;
-    for (Eigen::Index i = 0; i < n; ++i) v.jacobian(m, i) = (test(values[i + 1]) - v.test) / difference_step;
+    for (Eigen::Index i = 0; i < n; ++i) v.jacobian(m, i) = (tests[i + 1] - v.test) / difference_step;
     v.ok = true;
     return v;
   }
@@ -338,13 +342,13 @@ std::optional<BoundaryCurve> follow_curve(const WalkSettings& settings, double e
                  margin(a.value.gait.map_jacobian), margin(bpt.value.gait.map_jacobian),
                  [&](const Point& p) { return margin(p.value.gait.map_jacobian); });
       // The ends of walking, where the curve is not that end's own.
-      const auto edge = [&](EndReason reason, double (*margin)(const GaitValue&)) {
+      const auto edge = [&](EndReason reason, const auto& margin) {
         if (system.end == reason) return;
-        const auto f = [margin](const Point& p) { return margin(p.value.gait); };
+        const auto f = [&margin](const Point& p) { return margin(p.value.gait); };
         ends.check(reason, f(a), f(bpt), f);
       };
       edge(EndReason::tangential_touchdown, tangential_margin);
-      edge(EndReason::reaches_l0, height_margin);
+      edge(EndReason::reaches_l0, [&](const GaitValue& v) { return stance_margin(system.gait, v); });
       if (ends.unresolved()) return Step::shorter;
       if (ends.point()) {
         why = {ends.reason(), Status::running, {}};

@@ -152,14 +152,31 @@ struct Families {
 /// longer resolved beyond).
 inline constexpr double kTangentialTouchdown = 1e-2;
 
-/// A family ends, and an end's curve lies, where y* is this far below l0 [m]: a stride from a
-/// VLO above l0 fails at once (jumped), so that the map's differences need room beside the
-/// edge, which lies within this of it (6e-6 rad in alpha at 840 J).
-inline constexpr double kLegLengthMargin = 1e-6;
+/// A family ends, and an end's curve lies, where the stance leg's longest is this far below l0
+/// [m]: a stride from a VLO above l0 fails at once (jumped), and one whose leg grows past l0
+/// fails with flight, so that the map's differences need room beside the edge, which lies
+/// within this of it (6e-5 rad in alpha at 840 J).
+inline constexpr double kLegLengthMargin = 1e-5;
 
-/// l0 - kLegLengthMargin - y* of a gait: positive below the edge at y* = l0.
-inline double height_margin(const GaitValue& v) {
-  return v.settings.model.leg_length - kLegLengthMargin - v.z.y;
+/// l0 - kLegLengthMargin less the stance leg's longest over the stride of gait v (both strides
+/// of a period-two gait): positive while walking goes on. At the VLOs the leg is vertical, y
+/// long (where y reaches l0, a stride fails at once: jumped); under the physical rules a leg
+/// that grows to l0 within the stride leaves the ground (flight, whose guard l0 - l_lead it
+/// then touches tangentially: at 830 J the stable asymmetric gaits end so), and its interior
+/// maxima count too (longest_lead, a stride of its own: the map's run does not follow the leg,
+/// and the lockstep lanes that run it could not). On a symmetric gait the leg is at an extremum
+/// at the VLO, so that the two are one edge, whose maximum moves off the VLO as gaits become
+/// asymmetric.
+template <class Walkers>
+double stance_margin(const GaitSystem<Walkers>& system, const GaitValue& v) {
+  double longest = std::max(v.z.y, v.stride.next.y);
+  if (system.kind == FamilyKind::period_two) longest = std::max(longest, v.second.next.y);
+  if (active(rule_of(Guard::flight), Phase::single_after_vlo, v.settings.rules)) {
+    longest = std::max(longest, longest_lead(v.settings, v.energy, v.z, system.walkers));
+    if (system.kind == FamilyKind::period_two)
+      longest = std::max(longest, longest_lead(v.settings, v.energy, v.stride.next, system.walkers));
+  }
+  return v.settings.model.leg_length - kLegLengthMargin - longest;
 }
 
 /// |vy| at the touchdown of a gait's stride less kTangentialTouchdown: positive where the
@@ -368,7 +385,7 @@ class FamilyTracer {
     };
     const auto q_of = [qi](const Point& p) { return p.x(qi); };
     const auto tangent_q = [qi](const Point& p) { return p.tangent(qi); };
-    const auto height = [](const Point& p) { return height_margin(p.value); };
+    const auto height = [&](const Point& p) { return stance_margin(system, p.value); };
     const auto touchdown_margin = [](const Point& p) {
       return p.value.z.y - p.value.settings.model.leg_length * std::sin(p.value.settings.touchdown_angle);
     };

@@ -28,6 +28,7 @@
 #include <string_view>
 #include <type_traits>
 
+#include <slipwalk/events.hpp>
 #include <slipwalk/lockstep.hpp>
 #include <slipwalk/parameters.hpp>
 #include <slipwalk/variational.hpp>
@@ -66,6 +67,60 @@ struct NextVlo {
     out->step_time = e.t;
   }
 };
+
+/// The leading leg's longest over a run at an interior maximum of its length (where it stops
+/// growing and shortens again): the closest approach to the flight guard l0 - l_lead within the
+/// run, other than at a touchdown, where the new leg is l0 long by construction and shortens.
+/// Between two samples of one contact mode (step ends and events), l(t) is the cubic Hermite
+/// interpolant of its values and rates there, and a maximum inside is located on it: smooth in
+/// the start and the parameters, as the guard's tangency to zero is (the interpolant's error
+/// is O(dt^4)).
+struct LongestLead {
+  double longest = 0.0; ///< [m]; 0 where the leg has no interior maximum
+  struct Sample {
+    double t;
+    double length;
+    double rate;
+  };
+  std::optional<Sample> last;
+
+  static Sample sample(double t, const State<>& s, double toe) {
+    const double dx = s.x - toe;
+    const double l = std::hypot(dx, s.y);
+    return {t, l, (dx * s.vx + s.y * s.vy) / l};
+  }
+  /// The interval from the last sample to b, then b as the last.
+  void extend(const Sample& b) {
+    if (last && b.t > last->t && last->rate > 0.0 && b.rate <= 0.0) {
+      const Sample& a = *last;
+      const double h = b.t - a.t;
+      // p(u) = the Hermite interpolant on u in [0, 1]; its slope dp/du, positive at 0, not at 1.
+      const double c2 = 6.0 * (a.length - b.length) + 3.0 * h * (a.rate + b.rate);
+      const double c1 = 6.0 * (b.length - a.length) - h * (4.0 * a.rate + 2.0 * b.rate);
+      const double c0 = h * a.rate;
+      const auto slope = [&](double u) { return (c2 * u + c1) * u + c0; };
+      const double u = find_crossing(slope, 0.0, slope(0.0), 1.0, slope(1.0));
+      const double u2 = u * u;
+      const double u3 = u2 * u;
+      const double l = a.length * (2.0 * u3 - 3.0 * u2 + 1.0) + h * a.rate * (u3 - 2.0 * u2 + u) +
+                       b.length * (3.0 * u2 - 2.0 * u3) + h * b.rate * (u3 - u2);
+      longest = std::max(longest, l);
+    }
+    last = b;
+  }
+  template <class AnyWalker>
+  void on_event(const AnyWalker& w, const Event& e) {
+    // At a touchdown the reset has made the stance toe the trailing one: the interval up to
+    // the event is the stance leg's, the next begins with the new leg.
+    if (e.kind == EventKind::touchdown) extend(sample(e.t, e.state, w.trail_toe()));
+    if (e.kind == EventKind::touchdown || e.kind == EventKind::start) last.reset();
+    extend(sample(e.t, e.state, w.lead_toe()));
+  }
+  template <class AnyWalker>
+  void on_step(const AnyWalker& w) {
+    extend(sample(w.time(), w.state(), w.lead_toe()));
+  }
+};
 } // namespace detail
 
 /// P(z): one stride from the VLO state `z` at energy `energy` [J]. Only `settings`' goal is
@@ -79,6 +134,19 @@ Stride stride(const WalkSettings& settings, double energy, VloState z, const Wal
   auto walker = walkers(one, energy, z);
   result.status = walker.run(observer);
   return result;
+}
+
+/// The leading leg's longest [m] over the stride from z at an interior maximum of its length
+/// (detail::LongestLead), 0 where it has none: where it reaches l0 the stride starts to fail
+/// with flight (under the physical rules). One stride of its own, one walker.
+template <class Walkers = Rk4Walkers>
+double longest_lead(const WalkSettings& settings, double energy, VloState z, const Walkers& walkers = {}) {
+  WalkSettings one = settings;
+  one.goal = {1, 0};
+  detail::LongestLead observer;
+  auto walker = walkers(one, energy, z);
+  walker.run(observer);
+  return observer.longest;
 }
 
 /// dP/dz at z by central differences with step h (in m for y, m/s for vy); `ok` is false where

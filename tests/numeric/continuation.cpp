@@ -562,11 +562,34 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "A family of stable gaits that reaches l0 ends 1e-6 below it, located, and so does the end's curve, "
-    "up to where its gaits stop being stable",
+    "Stable asymmetric gaits at 830 J end where their stance leg grows to l0 within the stride, located",
+    "[numeric][continuation]") {
+  // The asymmetric family born at the symmetric family's branch point near alpha = 1.2332 is
+  // stable up to alpha = 1.2975, where its stance leg reaches l0 (to within kLegLengthMargin)
+  // 0.1 s after the VLO; beyond, the leg leaves the ground (flight).
+  const Families f = trace(830.0, 1.27, 14000.0, kAlphaMin, kAlphaMax, 1.0);
+  const auto it = std::find_if(f.bifurcations.begin(), f.bifurcations.end(), [](const Bifurcation& b) {
+    return b.kind == BifurcationKind::end && b.end == EndReason::reaches_l0 && b.at.stable &&
+           b.family == FamilyKind::asymmetric;
+  });
+  REQUIRE(it != f.bifurcations.end());
+  const GaitSample& g = it->at;
+  const auto [s, e] = map_point(g);
+  INFO("end at alpha = " << g.parameter(Parameter::alpha) << ", y* = " << g.z.y << ", vy* = " << g.z.vy);
+  CHECK(std::fabs(g.z.vy) > 0.1);
+  CHECK(g.z.y < 0.97); // the VLO far below l0: the leg is longest within the stride
+  CHECK(fixed_point_residual(g) < 1e-9);
+  CHECK(std::fabs(longest_lead(s, e, g.z) - (ModelParameters{}.leg_length - kLegLengthMargin)) < 1e-9);
+  CHECK(stride(s, e, {g.z.y + 1e-4, g.z.vy}).status == Status::flight);
+}
+
+TEST_CASE(
+    "A family of stable gaits that reaches l0 ends kLegLengthMargin below it, located, and so does the "
+    "end's curve, up to where its gaits stop being stable",
     "[numeric][continuation][curves]") {
   // At 839 J the symmetric family's stable gaits reach l0 near alpha = 1.19 (a stride from above
-  // l0 fails at once, so the end lies kLegLengthMargin below it).
+  // l0 fails at once, so the end lies kLegLengthMargin below it); the stance leg is longest at
+  // the VLO there.
   const Families& f = at_839(1.0);
   const auto it = std::find_if(f.bifurcations.begin(), f.bifurcations.end(), [](const Bifurcation& b) {
     return b.kind == BifurcationKind::end && b.end == EndReason::reaches_l0 && b.at.stable;

@@ -2,6 +2,7 @@
 // difference step, and the dynamics near a stable gait.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -212,4 +213,53 @@ TEST_CASE("Newton's strides in lockstep lanes give each start exactly its own ru
   CHECK(converged > 0);
   CHECK(failed > 0);
   CHECK(converged + failed < static_cast<int>(starts.size()));
+}
+
+namespace {
+/// The stance leg's longest at the ends of the steps of a run before its first touchdown (after
+/// it, the new leg starts l0 long).
+struct LongestBeforeTouchdown {
+  double longest = 0.0;
+  bool touched_down = false;
+  void on_event(const Walker&, const Event& e) {
+    touched_down = touched_down || e.kind == EventKind::touchdown;
+  }
+  void on_step(const Walker& w) {
+    const State<>& s = w.state();
+    if (!touched_down) longest = std::max(longest, std::hypot(s.x - w.lead_toe(), s.y));
+  }
+};
+} // namespace
+
+TEST_CASE("The leading leg's longest within a stride is located between step ends to O(dt^4)",
+          "[numeric][stride_map]") {
+  // At 830 J the asymmetric gaits rise fast through the VLO (vy* = 0.63 m/s), and the stance
+  // leg grows to within 1e-10 m of l0 about 0.1 s later, before the touchdown, at the end of
+  // their family (alpha = 1.2975358, y* = 0.9611149): a little higher, the stride fails with
+  // flight. From 1e-5 m lower, the leg stays some 3e-6 m short of l0.
+  WalkSettings s;
+  s.touchdown_angle = 1.297535787;
+  s.dt = 1e-4;
+  const VloState z{0.9611049305, 0.6340786083};
+  const double located = longest_lead(s, 830.0, z);
+  // Step ends of a run with dt = 1e-6 sample the maximum, which lies before the touchdown, to
+  // about (1e-6)^2 |l''| / 8, some 1e-12.
+  WalkSettings fine = s;
+  fine.dt = 1e-6;
+  fine.goal = {1, 0};
+  LongestBeforeTouchdown sampled;
+  Walker w(fine, 830.0, z);
+  REQUIRE(w.run(sampled) == Status::ok);
+  INFO("located " << located << ", sampled at dt = 1e-6 " << sampled.longest);
+  CHECK(std::fabs(located - sampled.longest) < 1e-10);
+  CHECK(located < 1.0);
+  CHECK(located > 1.0 - 1e-5);
+  // The guard it approaches: 1e-4 m higher at the VLO, the leg passes l0 and the stride fails.
+  CHECK(stride(s, 830.0, z).status == Status::ok);
+  CHECK(stride(s, 830.0, {z.y + 1e-4, z.vy}).status == Status::flight);
+  // The stable symmetric gait at 807 J: its leg is longest at its VLO, y* long (a maximum
+  // located just before the next VLO, where vy is 0 to rounding, is that one).
+  const double y = stable_gait().z.y;
+  INFO("y* = " << y);
+  CHECK(std::max(longest_lead(map_at(17), 807.0, stable_gait().z), y) - y < 1e-9);
 }
