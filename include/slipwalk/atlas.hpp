@@ -218,7 +218,13 @@ std::vector<BoundaryCurve> follow_boundaries(const Families& families, const Wal
         })) {
       return Followed::known;
     }
-    std::optional<BoundaryCurve> c = follow_curve(settings, energy, b, box, o, walkers);
+    // From the corrected point, where follow_curve's own correction has nothing left to do.
+    Bifurcation on = b;
+    WalkSettings s;
+    double e = 0.0;
+    probe->gait.map_point(x, s, e, on.at.z);
+    for (Parameter p : kParameters) on.at.parameters[index_of(p)] = parameter_value(s, e, p);
+    std::optional<BoundaryCurve> c = follow_curve(settings, energy, on, box, o, walkers);
     if (!c) return Followed::unsolved;
     c->origin = origin;
     c->continues = continues;

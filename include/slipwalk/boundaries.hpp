@@ -320,8 +320,10 @@ std::optional<BoundaryCurve> follow_curve(const WalkSettings& settings, double e
     return CurveSample{sample_of(p.value.gait, s), p.value.test,
                        std::max(f.cwiseAbs().maxCoeff(), std::fabs(p.value.test))};
   };
+  const auto stance = [&](const Point& p) { return stance_margin(system.gait, p.value.gait); };
   // Walks one way: the points after the start, their arclengths, and why it ended.
   const auto walk = [&](Point start, std::vector<Point>& points, std::vector<double>& lengths) {
+    Remembered<Value, decltype(stance)> remembered(stance);
     const Eigen::VectorXd reference = system.reference;
     double s = 0.0;
     detail::Ending why;
@@ -342,13 +344,11 @@ std::optional<BoundaryCurve> follow_curve(const WalkSettings& settings, double e
                  margin(a.value.gait.map_jacobian), margin(bpt.value.gait.map_jacobian),
                  [&](const Point& p) { return margin(p.value.gait.map_jacobian); });
       // The ends of walking, where the curve is not that end's own.
-      const auto edge = [&](EndReason reason, const auto& margin) {
-        if (system.end == reason) return;
-        const auto f = [&margin](const Point& p) { return margin(p.value.gait); };
-        ends.check(reason, f(a), f(bpt), f);
+      const auto edge = [&](EndReason reason, const auto& f) {
+        if (system.end != reason) ends.check(reason, f(a), f(bpt), f);
       };
-      edge(EndReason::tangential_touchdown, tangential_margin);
-      edge(EndReason::reaches_l0, [&](const GaitValue& v) { return stance_margin(system.gait, v); });
+      edge(EndReason::tangential_touchdown, [](const Point& p) { return tangential_margin(p.value.gait); });
+      edge(EndReason::reaches_l0, [&](const Point& p) { return remembered(p); });
       if (ends.unresolved()) return Step::shorter;
       if (ends.point()) {
         why = {ends.reason(), Status::running, {}};

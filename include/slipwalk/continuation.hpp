@@ -26,8 +26,11 @@
 /// caller. The unknowns are expected to be scaled so that a unit step means a comparable
 /// change in each.
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <optional>
+#include <utility>
 
 #include <slipwalk/events.hpp>
 
@@ -172,6 +175,30 @@ std::optional<CurvePoint<Value>> bound_crossing(const System& system, const Curv
   return locate_along(system, from, step, f_from, f_to, f, o);
 }
 
+/// f(point) of a walk's points, with its values at the last two points asked for kept: a walk's
+/// visit asks for its step's start, which the last visit asked for as its step's end (or as its
+/// start, where that step was shortened). For bounds that cost a stride of their own.
+template <class Value, class F>
+class Remembered {
+ public:
+  explicit Remembered(F f) : f_(std::move(f)) {}
+
+  double operator()(const CurvePoint<Value>& p) {
+    for (const auto& [x, value] : kept_) {
+      if (x.size() == p.x.size() && x == p.x) return value;
+    }
+    const double value = f_(p);
+    kept_[next_] = {p.x, value};
+    next_ = 1 - next_;
+    return value;
+  }
+
+ private:
+  F f_;
+  std::array<std::pair<Eigen::VectorXd, double>, 2> kept_;
+  std::size_t next_ = 0;
+};
+
 /// The first of the bounds that a step from `from` of length `step` crosses, each bound
 /// f(point) > 0 inside and located on the curve by bound_crossing: where a walk ends within the
 /// step, and why (`Reason`). A bound crossed but not located makes the step unresolved: the
@@ -219,9 +246,8 @@ namespace detail {
 /// fraction u in [0, 1] of the chord-length step h.
 inline Eigen::VectorXd hermite(const Eigen::VectorXd& a, const Eigen::VectorXd& ta, const Eigen::VectorXd& b,
                                const Eigen::VectorXd& tb, double h, double u) {
-  const double u2 = u * u;
-  const double u3 = u2 * u;
-  return (2 * u3 - 3 * u2 + 1) * a + h * (u3 - 2 * u2 + u) * ta + (-2 * u3 + 3 * u2) * b + h * (u3 - u2) * tb;
+  const HermiteWeights w = hermite_weights(u, h);
+  return w.start * a + w.start_slope * ta + w.end * b + w.end_slope * tb;
 }
 
 } // namespace detail

@@ -8,6 +8,21 @@
 
 namespace slipwalk {
 
+/// The weights of the cubic Hermite interpolant on an interval of length h at fraction u of it:
+/// of the start's value, the start's slope, the end's value and the end's slope.
+struct HermiteWeights {
+  double start;
+  double start_slope;
+  double end;
+  double end_slope;
+};
+
+inline HermiteWeights hermite_weights(double u, double h) {
+  const double u2 = u * u;
+  const double u3 = u2 * u;
+  return {2.0 * u3 - 3.0 * u2 + 1.0, h * (u3 - 2.0 * u2 + u), -2.0 * u3 + 3.0 * u2, h * (u3 - u2)};
+}
+
 /// Cubic Hermite interpolant of one step of length `h` [s] from the states and derivatives at
 /// both ends. It matches the states and slopes at both ends, so along an RK4 step its error is
 /// O(h^4): well below RK4's own error per unit time.
@@ -20,14 +35,8 @@ struct HermiteStep {
 
   /// The interpolated state at `tau` [s] after the step's start, 0 <= tau <= h.
   State<> at(double tau) const {
-    const double u = tau / h;
-    const double u2 = u * u;
-    const double u3 = u2 * u;
-    const double w_start = 2.0 * u3 - 3.0 * u2 + 1.0;
-    const double w_start_slope = h * (u3 - 2.0 * u2 + u);
-    const double w_end = -2.0 * u3 + 3.0 * u2;
-    const double w_end_slope = h * (u3 - u2);
-    return w_start * start + w_start_slope * start_derivative + w_end * end + w_end_slope * end_derivative;
+    const HermiteWeights w = hermite_weights(tau / h, h);
+    return w.start * start + w.start_slope * start_derivative + w.end * end + w.end_slope * end_derivative;
   }
 };
 

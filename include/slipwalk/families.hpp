@@ -385,7 +385,9 @@ class FamilyTracer {
     };
     const auto q_of = [qi](const Point& p) { return p.x(qi); };
     const auto tangent_q = [qi](const Point& p) { return p.tangent(qi); };
-    const auto height = [&](const Point& p) { return stance_margin(system, p.value); };
+    const auto stance = [&](const Point& p) { return stance_margin(system, p.value); };
+    Remembered<GaitValue, decltype(stance)> remembered(stance);
+    const auto height = [&](const Point& p) { return remembered(p); };
     const auto touchdown_margin = [](const Point& p) {
       return p.value.z.y - p.value.settings.model.leg_length * std::sin(p.value.settings.touchdown_angle);
     };

@@ -99,12 +99,9 @@ struct LongestLead {
       const double c1 = 6.0 * (b.length - a.length) - h * (4.0 * a.rate + 2.0 * b.rate);
       const double c0 = h * a.rate;
       const auto slope = [&](double u) { return (c2 * u + c1) * u + c0; };
-      const double u = find_crossing(slope, 0.0, slope(0.0), 1.0, slope(1.0));
-      const double u2 = u * u;
-      const double u3 = u2 * u;
-      const double l = a.length * (2.0 * u3 - 3.0 * u2 + 1.0) + h * a.rate * (u3 - 2.0 * u2 + u) +
-                       b.length * (3.0 * u2 - 2.0 * u3) + h * b.rate * (u3 - u2);
-      longest = std::max(longest, l);
+      const HermiteWeights w = hermite_weights(find_crossing(slope, 0.0, slope(0.0), 1.0, slope(1.0)), h);
+      longest = std::max(
+          longest, w.start * a.length + w.start_slope * a.rate + w.end * b.length + w.end_slope * b.rate);
     }
     last = b;
   }
