@@ -43,6 +43,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string_view>
 #include <utility>
@@ -136,9 +137,12 @@ template <class T = double, class M = bool>
 struct Flow {
   T t; ///< [s]
   State<T> s;
-  State<T> f;         ///< the derivative at s with the mode's contacts: RK4's first stage
-  M armed;            ///< the phase's transition guard has been positive in this phase
-  T max_energy_error; ///< largest |E - E0| / E0 at step ends and events so far
+  State<T> f; ///< the derivative at s with the mode's contacts: RK4's first stage
+  M armed;    ///< the phase's transition guard has been positive in this phase
+  /// Largest |E - E0| [J] at step ends and events so far. Divided by |E0| only when asked for
+  /// (max_energy_error): correctly rounded division by a positive number is monotonic, so the
+  /// quotient of the largest is the largest quotient, bit for bit, and a step costs no division.
+  T max_energy_drift;
 };
 
 namespace detail {
@@ -180,6 +184,15 @@ SLIPWALK_INLINE T guard_value(Guard g, const State<T>& s, const Evaluation<T>& e
   case Guard::flight: return mode.model.rest_length - e.lead_length;
   }
   return T(1.0);
+}
+
+/// The value of guard g at `s` from the state alone, a leg's length computed only for the guards
+/// that read one: what the event locator's iterations need, without the right-hand side.
+inline double guard_value(Guard g, const State<>& s, const Mode<>& mode) {
+  Evaluation<> e{};
+  if (g == Guard::takeoff) e.trail_length = leg_length(s, mode.contacts.trail_toe);
+  if (g == Guard::flight) e.lead_length = leg_length(s, mode.contacts.lead_toe);
+  return guard_value(g, s, e, mode);
 }
 
 /// The first two time derivatives of guard g at `s` (scalar: for the judgement of a guard that
@@ -298,16 +311,66 @@ SLIPWALK_INLINE StepCheck<M> check_step_end(const Flow<T, M>& flow, const Mode<T
   return c;
 }
 
+/// One transition guard is active in each phase: the phase's own (step_end_fires relies on it).
+constexpr bool one_transition_a_phase() {
+  for (std::size_t p = 0; p < kPhases.size(); ++p) {
+    int transitions = 0;
+    for (const GuardRule& r : kGuardRules) transitions += r.transition && r.in[p];
+    if (transitions != 1) return false;
+  }
+  return true;
+}
+static_assert(one_transition_a_phase());
+
+/// What of check_step_end a pack of lanes needs to go on stepping.
+template <class M>
+struct StepFires {
+  M any;     ///< some guard fired
+  M armed;   ///< the flow's `armed` after the step, if it is accepted
+  M timeout; ///< no VLO for longer than the max stride time
+};
+
+/// StepCheck's any, armed and timeout, equal to check_step_end's, with few mask operations: no
+/// guard's own mask is formed. With check_step_end a pack's mask instructions (AVX-512's
+/// compares, kand and kor, three a guard), not its arithmetic, bounded the lanes' step. Here
+/// the failures are judged by their lowest value, a NaN passed over (it is below zero neither
+/// way), and the transitions by the value of the one active in each lane's phase (NaN where a
+/// lane has none: it fires and arms nothing). A lane in which some guard fired is handed to its
+/// walker, whose check_step_end says which.
+template <class T, class M>
+SLIPWALK_INLINE StepFires<M> step_end_fires(const Flow<T, M>& flow, const Mode<T, M>& mode,
+                                            const State<T>& end, const Evaluation<T>& e, Rules rules,
+                                            double dt, double max_stride_time) {
+  using detail::select;
+  T lowest(std::numeric_limits<double>::infinity());
+  T transition(std::numeric_limits<double>::quiet_NaN());
+  detail::for_each_guard([&](auto index) SLIPWALK_INLINE_LAMBDA {
+    constexpr std::size_t i = decltype(index)::value;
+    constexpr const GuardRule& r = kGuardRules[i];
+    if (r.physical_only && rules != Rules::physical) return;
+    const T value = guard_value(r.guard, end, e, mode);
+    if constexpr (r.transition) {
+      transition = select(detail::active_in<i>(mode), value, transition);
+    } else {
+      constexpr bool everywhere = r.in[0] && r.in[1] && r.in[2];
+      T v = value;
+      if constexpr (!everywhere) v = select(detail::active_in<i>(mode), value, lowest);
+      lowest = select(v < lowest, v, lowest); // a NaN v is passed over
+    }
+  });
+  return {lowest < 0.0 || (flow.armed && transition <= 0.0), flow.armed || transition > 0.0,
+          (flow.t + dt) - mode.last_vlo_time > max_stride_time};
+}
+
 /// Accepts the step to `end` (evaluation `e`, length `dt` [s]) where `accept`, with `armed` its
-/// arming (StepCheck::armed): the flow moves there and the energy error is tracked.
+/// arming (StepCheck::armed): the flow moves there and the energy drift is tracked.
 template <class T, class M>
 SLIPWALK_INLINE void accept_step(Flow<T, M>& flow, const Mode<T, M>& mode, const State<T>& end,
                                  const Evaluation<T>& e, const M& accept, const M& armed, double dt) {
   using detail::select;
   using std::abs;
-  const T energy = total_energy(end, e, mode.contacts.double_support, mode.model);
-  const T error = abs(energy - mode.energy) / abs(mode.energy);
-  flow.max_energy_error = select(accept && error > flow.max_energy_error, error, flow.max_energy_error);
+  const T drift = abs(total_energy(end, e, mode.contacts.double_support, mode.model) - mode.energy);
+  flow.max_energy_drift = select(accept && drift > flow.max_energy_drift, drift, flow.max_energy_drift);
   flow.armed = (accept && armed) || (!accept && flow.armed);
   flow.t = select(accept, flow.t + dt, flow.t);
   flow.s = {select(accept, end.x, flow.s.x), select(accept, end.y, flow.s.y),

@@ -7,7 +7,9 @@
 /// leaves the floating-point units mostly waiting. Lanes are independent trajectories that fill
 /// them. A step without an event, by far the most common, is done here for all lanes together:
 /// the RK4 step, the guards at its end and the bookkeeping of an accepted step, all by the
-/// templates of model.hpp and guards.hpp that the single walker runs too. Such steps follow each
+/// templates of model.hpp and guards.hpp that the single walker runs too (the guards by
+/// step_end_fires, which derives from the same table only whether some guard fired, with few
+/// of the mask instructions that would otherwise bound the step). Such steps follow each
 /// other in one tight loop with the lanes' flow in local variables, left only where some lane's
 /// step has an event: the guards are then off the chain of dependent square roots and divisions
 /// that bounds a step, and the processor overlaps them with the next step. A lane whose step
@@ -109,13 +111,13 @@ class Lockstep {
     set_lane(flow_.s, lane, f.s);
     set_lane(flow_.f, lane, f.f);
     set_lane(flow_.armed, lane, f.armed);
-    set_lane(flow_.max_energy_error, lane, f.max_energy_error);
+    set_lane(flow_.max_energy_drift, lane, f.max_energy_drift);
   }
 
   Flow<> flow_of(int i) const {
     using detail::lane;
     return {lane(flow_.t, i), lane(flow_.s, i), lane(flow_.f, i), lane(flow_.armed, i),
-            lane(flow_.max_energy_error, i)};
+            lane(flow_.max_energy_drift, i)};
   }
 
   /// Takes lane `lane`'s walker into the lane; the first one fixes what all lanes share.
@@ -181,7 +183,7 @@ class Lockstep {
     };
     State<Pack> end;
     Evaluation<Pack> e;
-    StepCheck<Mask> check;
+    StepFires<Mask> check;
     Mask handover;
     for (;;) {
       if constexpr (kTangent) {
@@ -190,7 +192,7 @@ class Lockstep {
         end = rk4_step(derivative, flow.s, flow.f, dt);
         e = evaluate(end, mode.contacts, mode.model, clipping);
       }
-      check = check_step_end(flow, mode, end, e, rules, dt, max_stride_time);
+      check = step_end_fires(flow, mode, end, e, rules, dt, max_stride_time);
       handover = active && (check.any || check.timeout);
       ++pack_steps;
       if (detail::any_of(handover)) break;

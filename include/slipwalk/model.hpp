@@ -79,6 +79,14 @@ inline ModelConstants<> model_constants(const ModelParameters& p) {
   return {p.mass, p.leg_length, p.stiffness, p.stiffness / p.mass, p.gravity};
 }
 
+/// Length [m] of a leg from the mass at `s` to its toe at `toe` [m].
+template <class T, class Toe>
+SLIPWALK_INLINE T leg_length(const State<T>& s, const Toe& toe) {
+  using std::sqrt; // for packs of lanes, argument-dependent lookup finds their own
+  const T d = s.x - toe;
+  return sqrt(d * d + s.y * s.y);
+}
+
 /// Acceleration a leg with its toe at `toe` [m] gives the mass, and the leg's length [m].
 /// F / (m l) = (k/m) (l0 / l - 1): one square root and one division.
 template <class T>
@@ -98,10 +106,9 @@ struct LegPull {
 template <class T, class Toe>
 SLIPWALK_INLINE LegPull<T> leg_pull(const State<T>& s, const Toe& toe, const ModelConstants<T>& c,
                                     bool clip) {
-  using std::max; // for packs of lanes, argument-dependent lookup finds their own sqrt and max
-  using std::sqrt;
+  using std::max; // for packs of lanes, argument-dependent lookup finds their own
   const T d = s.x - toe;
-  const T length = sqrt(d * d + s.y * s.y);
+  const T length = leg_length(s, toe);
   const T ratio = c.rest_length / length;
   T per_length = c.stiffness_per_mass * (ratio - 1.0);
   if (clip) per_length = max(per_length, T(0.0));

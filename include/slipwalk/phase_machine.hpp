@@ -136,7 +136,7 @@ class PhaseMachine {
   const WalkSettings& settings() const { return settings_; }
   double touchdown_height() const { return mode_.touchdown_height; } ///< l0 sin(alpha) [m]
   /// Largest |E(t) - E0| / E0 seen at step ends and events so far.
-  double max_energy_error() const { return flow_.max_energy_error; }
+  double max_energy_error() const { return flow_.max_energy_drift / std::fabs(mode_.energy); }
   /// Total energy [J] of the current state.
   double energy() const {
     return total_energy(flow_.s, evaluate(flow_.s), mode_.contacts.double_support, mode_.model);
@@ -313,8 +313,8 @@ class PhaseMachine {
 
   void track_energy(const Evaluation<>& e) {
     const double energy = total_energy(flow_.s, e, mode_.contacts.double_support, mode_.model);
-    const double error = std::fabs(energy - mode_.energy) / std::fabs(mode_.energy);
-    if (error > flow_.max_energy_error) flow_.max_energy_error = error;
+    const double drift = std::fabs(energy - mode_.energy);
+    if (drift > flow_.max_energy_drift) flow_.max_energy_drift = drift;
   }
 
   WalkSettings settings_;

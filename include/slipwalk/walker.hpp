@@ -141,11 +141,8 @@ class BasicWalker : public PhaseMachine<BasicWalker<Tangent>> {
   double locate(Guard g, const State<>& end, const Evaluation<>& e) const {
     const Flow<>& flow = this->flow_;
     const HermiteStep step{flow.s, flow.f, end, e.derivative, this->settings_.dt};
-    const auto along = [&](double tau) {
-      const State<> p = step.at(tau);
-      return this->guard_value(g, p, this->evaluate(p));
-    };
-    const double start_value = this->guard_value(g, flow.s, this->evaluate(flow.s));
+    const auto along = [&](double tau) { return slipwalk::guard_value(g, step.at(tau), this->mode_); };
+    const double start_value = slipwalk::guard_value(g, flow.s, this->mode_);
     return find_crossing(along, 0.0, start_value, this->settings_.dt, this->guard_value(g, end, e));
   }
 
