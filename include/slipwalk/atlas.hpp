@@ -156,7 +156,9 @@ inline bool starts_boundary(const Bifurcation& b) {
 /// the gaits on an end's curve stop being stable, the curve of the bifurcation there, which
 /// its eigenvalues tell: a complex pair on the unit circle, a Neimark-Sacker point; -1, a flip;
 /// +1, a fold, or on the symmetric family a branch point (the first whose system solves), as
-/// where an asymmetric gait meets the symmetric family.
+/// where an asymmetric gait meets the symmetric family; where a Neimark-Sacker pair becomes
+/// real (a strong resonance: both eigenvalues at +1 or at -1), the fold's, branch point's or
+/// flip's curve that passes there.
 inline std::vector<Bifurcation> continuing_starts(const BoundaryCurve& c, int side) {
   const EndReason why = c.ends[static_cast<std::size_t>(side)];
   if (c.points.empty()) return {};
@@ -171,9 +173,11 @@ inline std::vector<Bifurcation> continuing_starts(const BoundaryCurve& c, int si
   };
   if ((why == EndReason::tangential_touchdown || why == EndReason::reaches_l0) && c.end != why)
     return {as(BifurcationKind::end, why)};
-  if (c.kind != BifurcationKind::end || why != EndReason::end_unstable) return {};
+  const bool resonance = c.kind == BifurcationKind::neimark_sacker && why == EndReason::strong_resonance;
+  if (!resonance && (c.kind != BifurcationKind::end || why != EndReason::end_unstable)) return {};
   const std::complex<double> l = b.at.eigenvalues[0]; // the largest: the one on the unit circle
-  if (l.imag() != 0.0) return {as(BifurcationKind::neimark_sacker)};
+  // At a located resonance the pair is real to the end's tolerance: its sign tells 1:1 or 1:2.
+  if (!resonance && l.imag() != 0.0) return {as(BifurcationKind::neimark_sacker)};
   if (l.real() < 0.0) return {as(BifurcationKind::flip)};
   if (c.family == FamilyKind::asymmetric && std::fabs(b.at.z.vy) < kNearFamily) {
     // An asymmetric gait at +1 next to vy = 0 is where its family meets the symmetric one: a

@@ -561,6 +561,60 @@ TEST_CASE(
   CHECK(after[0].kind == BifurcationKind::neimark_sacker);
 }
 
+TEST_CASE("A Neimark-Sacker curve ends where its pair turns real at +1 and the branch point's curve goes on",
+          "[numeric][continuation][curves]") {
+  // The symmetric family's Neimark-Sacker curve from 839 J runs down in energy to a 1:1 strong
+  // resonance near 812.9 J, alpha 1.231: both eigenvalues at +1, on the symmetric family's
+  // branch-point curve, along which the bound of stable gaits goes on.
+  const std::vector<Bifurcation> ns = of_kind(at_839(1.0), BifurcationKind::neimark_sacker);
+  REQUIRE(!ns.empty());
+  const auto [settings, energy] = map_point(ns.front().at);
+  const ParameterBox box = alpha_energy_box(810.0, 840.0);
+  CurveOptions o;
+  o.continuation.tolerance = 1e-9; // gait_atlas's with the variational Jacobian (atlas_options)
+  o.max_points = 60;
+  const std::optional<BoundaryCurve> curve = follow_curve(settings, energy, ns.front(), box, o);
+  REQUIRE(curve);
+  INFO("ends " << end_reason_name(curve->ends[0]) << " | " << end_reason_name(curve->ends[1]) << ", "
+               << curve->points.size() << " points");
+  const auto side = std::find(curve->ends.begin(), curve->ends.end(), EndReason::strong_resonance);
+  REQUIRE(side != curve->ends.end());
+  const int s = side == curve->ends.begin() ? 0 : 1;
+  const GaitSample& end = s == 0 ? curve->points.front().gait : curve->points.back().gait;
+  INFO("alpha = " << end.parameter(Parameter::alpha) << ", E = " << end.parameter(Parameter::energy));
+  CHECK(end.parameter(Parameter::energy) < 820.0);
+  const Eigen::Matrix2d j = jacobian_at(end);
+  CHECK(std::fabs(j.determinant() - 1.0) < 1e-8);
+  CHECK(std::fabs(j.trace() - 2.0) < 1e-8);
+  CHECK(std::fabs((j - Eigen::Matrix2d::Identity()).determinant()) < 1e-8);
+  const std::vector<Bifurcation> next = continuing_starts(*curve, s);
+  REQUIRE(next.size() == 2);
+  CHECK(next[0].kind == BifurcationKind::fold);
+  REQUIRE(next[1].kind == BifurcationKind::branch_point);
+  // The branch point's curve passes through the resonance: its points satisfy P(z) = z and
+  // det(J - I) = 0 on the symmetric family (vy* = 0), from the resonance on.
+  const auto [end_settings, end_energy] = map_point(next[1].at);
+  CurveOptions first_points = o;
+  first_points.max_points = 6;
+  const std::optional<BoundaryCurve> branch =
+      follow_curve(end_settings, end_energy, next[1], box, first_points);
+  REQUIRE(branch);
+  REQUIRE(branch->points.size() > 2);
+  double nearest = 1.0;
+  for (const CurveSample& p : branch->points) {
+    const GaitSample& g = p.gait;
+    INFO("alpha = " << g.parameter(Parameter::alpha) << ", E = " << g.parameter(Parameter::energy));
+    CHECK(fixed_point_residual(g) < 1e-9);
+    CHECK(g.z.vy == 0.0);
+    CHECK(std::fabs((jacobian_at(g) - Eigen::Matrix2d::Identity()).determinant()) < 1e-8);
+    nearest = std::min(nearest, std::hypot((g.parameter(Parameter::alpha) - end.parameter(Parameter::alpha)) /
+                                               continuation_scale(Parameter::alpha),
+                                           (g.parameter(Parameter::energy) - end_energy) /
+                                               continuation_scale(Parameter::energy)));
+  }
+  CHECK(nearest < 1e-6);
+}
+
 TEST_CASE(
     "Stable asymmetric gaits at 830 J end where their stance leg grows to l0 within the stride, located",
     "[numeric][continuation]") {
