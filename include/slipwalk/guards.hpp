@@ -274,14 +274,28 @@ inline int zero_guard_direction(const GuardRates& r) {
   return (leading > 0.0) - (leading < 0.0);
 }
 
-/// The guards at the end of a step of the flow, for one walker or every lane.
+/// What a step's end means for the flow, for one walker or every lane.
 template <class M>
-struct StepCheck {
-  std::array<M, kGuardCount> fired; ///< by Guard value
-  M any;                            ///< some guard fired
-  M armed;                          ///< the flow's `armed` after the step, if it is accepted
-  M timeout;                        ///< no VLO for longer than the max stride time
+struct StepFires {
+  M any;     ///< some guard fired
+  M armed;   ///< the flow's `armed` after the step, if it is accepted
+  M timeout; ///< no VLO for longer than the max stride time
 };
+
+/// The guards at the end of a step of the flow: which fired, as well.
+template <class M>
+struct StepCheck : StepFires<M> {
+  std::array<M, kGuardCount> fired; ///< by Guard value
+};
+
+namespace detail {
+/// Whether a step of length dt [s] from `flow` ends with no VLO for longer than max_stride_time.
+template <class T, class M>
+SLIPWALK_INLINE M times_out(const Flow<T, M>& flow, const Mode<T, M>& mode, double dt,
+                            double max_stride_time) {
+  return (flow.t + dt) - mode.last_vlo_time > max_stride_time;
+}
+} // namespace detail
 
 /// Checks the guards active in `mode` (under `rules`) at the end `end` of a step of length `dt`
 /// [s] from `flow`, whose evaluation is `e`.
@@ -289,7 +303,7 @@ template <class T, class M>
 SLIPWALK_INLINE StepCheck<M> check_step_end(const Flow<T, M>& flow, const Mode<T, M>& mode,
                                             const State<T>& end, const Evaluation<T>& e, Rules rules,
                                             double dt, double max_stride_time) {
-  StepCheck<M> c{{}, M(false), flow.armed, M(false)};
+  StepCheck<M> c{{M(false), flow.armed, detail::times_out(flow, mode, dt, max_stride_time)}, {}};
   detail::for_each_guard([&](auto index) SLIPWALK_INLINE_LAMBDA {
     constexpr std::size_t i = decltype(index)::value;
     constexpr const GuardRule& r = kGuardRules[i];
@@ -307,7 +321,6 @@ SLIPWALK_INLINE StepCheck<M> check_step_end(const Flow<T, M>& flow, const Mode<T
     c.fired[i] = fired;
     c.any = c.any || fired;
   });
-  c.timeout = (flow.t + dt) - mode.last_vlo_time > max_stride_time;
   return c;
 }
 
@@ -322,15 +335,8 @@ constexpr bool one_transition_a_phase() {
 }
 static_assert(one_transition_a_phase());
 
-/// What of check_step_end a pack of lanes needs to go on stepping.
-template <class M>
-struct StepFires {
-  M any;     ///< some guard fired
-  M armed;   ///< the flow's `armed` after the step, if it is accepted
-  M timeout; ///< no VLO for longer than the max stride time
-};
-
-/// StepCheck's any, armed and timeout, equal to check_step_end's, with few mask operations: no
+/// What of check_step_end a pack of lanes needs to go on stepping: StepCheck's any, armed and
+/// timeout, equal to check_step_end's, with few mask operations: no
 /// guard's own mask is formed. With check_step_end a pack's mask instructions (AVX-512's
 /// compares, kand and kor, three a guard), not its arithmetic, bounded the lanes' step. Here
 /// the failures are judged by their lowest value, a NaN passed over (it is below zero neither
@@ -359,7 +365,7 @@ SLIPWALK_INLINE StepFires<M> step_end_fires(const Flow<T, M>& flow, const Mode<T
     }
   });
   return {lowest < 0.0 || (flow.armed && transition <= 0.0), flow.armed || transition > 0.0,
-          (flow.t + dt) - mode.last_vlo_time > max_stride_time};
+          detail::times_out(flow, mode, dt, max_stride_time)};
 }
 
 /// Accepts the step to `end` (evaluation `e`, length `dt` [s]) where `accept`, with `armed` its
