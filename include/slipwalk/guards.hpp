@@ -336,13 +336,13 @@ constexpr bool one_transition_a_phase() {
 static_assert(one_transition_a_phase());
 
 /// What of check_step_end a pack of lanes needs to go on stepping: StepCheck's any, armed and
-/// timeout, equal to check_step_end's, with few mask operations: no
-/// guard's own mask is formed. With check_step_end a pack's mask instructions (AVX-512's
-/// compares, kand and kor, three a guard), not its arithmetic, bounded the lanes' step. Here
-/// the failures are judged by their lowest value, a NaN passed over (it is below zero neither
-/// way), and the transitions by the value of the one active in each lane's phase (NaN where a
-/// lane has none: it fires and arms nothing). A lane in which some guard fired is handed to its
-/// walker, whose check_step_end says which.
+/// timeout, equal to check_step_end's, with few mask operations (no guard's own mask is
+/// formed). With check_step_end a pack's mask instructions (AVX-512's compares, kand and kor,
+/// three a guard), not its arithmetic, bounded the lanes' step. Here the failures are judged
+/// by their lowest value, a NaN passed over (it is below zero neither way), and the
+/// transitions by the value of the one active in each lane's phase (NaN where a lane has none:
+/// it fires and arms nothing). A lane in which some guard fired is handed to its walker, whose
+/// check_step_end says which.
 template <class T, class M>
 SLIPWALK_INLINE StepFires<M> step_end_fires(const Flow<T, M>& flow, const Mode<T, M>& mode,
                                             const State<T>& end, const Evaluation<T>& e, Rules rules,

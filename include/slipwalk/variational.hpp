@@ -340,8 +340,8 @@ class Sensitivity {
   SLIPWALK_INLINE void set_leg_terms(LegTerms<P, T>& t, const State<T>& s, const T& toe,
                                      const LegPull<T>& pull, const M& in_contact, bool clipped, const T& c0,
                                      const ModelConstants<T>& m) const {
-    t.on =
-        clipped ? in_contact && !(pull.ratio < 1.0) : in_contact; // a branch, not masks: see step_end_fires
+    // A branch on the uniform flag rather than mask logic in every lane (see step_end_fires).
+    t.on = clipped ? in_contact && !(pull.ratio < 1.0) : in_contact;
     t.dx = s.x - toe;
     t.y = s.y;
     const T c = c0 * (pull.ratio * pull.ratio * pull.ratio);
