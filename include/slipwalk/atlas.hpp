@@ -173,11 +173,12 @@ inline std::vector<Bifurcation> continuing_starts(const BoundaryCurve& c, int si
   };
   if ((why == EndReason::tangential_touchdown || why == EndReason::reaches_l0) && c.end != why)
     return {as(BifurcationKind::end, why)};
+  const bool unstable_end = c.kind == BifurcationKind::end && why == EndReason::end_unstable;
   const bool resonance = c.kind == BifurcationKind::neimark_sacker && why == EndReason::strong_resonance;
-  if (!resonance && (c.kind != BifurcationKind::end || why != EndReason::end_unstable)) return {};
+  if (!unstable_end && !resonance) return {};
   const std::complex<double> l = b.at.eigenvalues[0]; // the largest: the one on the unit circle
   // At a located resonance the pair is real to the end's tolerance: its sign tells 1:1 or 1:2.
-  if (!resonance && l.imag() != 0.0) return {as(BifurcationKind::neimark_sacker)};
+  if (unstable_end && l.imag() != 0.0) return {as(BifurcationKind::neimark_sacker)};
   if (l.real() < 0.0) return {as(BifurcationKind::flip)};
   if (c.family == FamilyKind::asymmetric && std::fabs(b.at.z.vy) < kNearFamily) {
     // An asymmetric gait at +1 next to vy = 0 is where its family meets the symmetric one: a

@@ -209,7 +209,7 @@ inline GuardRates guard_rates(Guard g, const State<>& s, const Evaluation<>& e, 
   const State<>& f = e.derivative;
   const auto leg = [&](double toe, double length) {
     const double d = s.x - toe;
-    const double rate = (d * s.vx + s.y * s.vy) / length;
+    const double rate = leg_rate(s, toe, length);
     return GuardRates{-rate, -(s.vx * s.vx + s.vy * s.vy + d * f.vx + s.y * f.vy - rate * rate) / length};
   };
   switch (g) {

@@ -87,6 +87,11 @@ SLIPWALK_INLINE T leg_length(const State<T>& s, const Toe& toe) {
   return sqrt(d * d + s.y * s.y);
 }
 
+/// dl/dt [m/s] of that leg, of length `length` [m]: (d vx + y vy) / l with d = x - x_toe.
+inline double leg_rate(const State<>& s, double toe, double length) {
+  return ((s.x - toe) * s.vx + s.y * s.vy) / length;
+}
+
 /// Acceleration a leg with its toe at `toe` [m] gives the mass, and the leg's length [m].
 /// F / (m l) = (k/m) (l0 / l - 1): one square root and one division.
 template <class T>

@@ -85,9 +85,8 @@ struct LongestLead {
   std::optional<Sample> last;
 
   static Sample sample(double t, const State<>& s, double toe) {
-    const double dx = s.x - toe;
-    const double l = std::hypot(dx, s.y);
-    return {t, l, (dx * s.vx + s.y * s.vy) / l};
+    const double l = leg_length(s, toe); // as the flight guard's l_lead
+    return {t, l, leg_rate(s, toe, l)};
   }
   /// The interval from the last sample to b, then b as the last.
   void extend(const Sample& b) {
