@@ -74,7 +74,8 @@ endif()
 # -ffp-contract=off keeps a*b+c two roundings in every translation unit that includes it: GCC
 # and Clang would otherwise fuse some of them into FMAs and not others, and the scalar walker
 # and the lockstep batch of the scan must round alike to give bit-identical results. So it is
-# part of the target's interface, and every consumer compiles with it.
+# part of the target's interface, and every consumer compiles with it. (The tangent's explicit
+# fused multiply-adds, variational.hpp, round once everywhere.)
 add_library(slipwalk_core INTERFACE)
 add_library(slipwalk::core ALIAS slipwalk_core)
 set_target_properties(slipwalk_core PROPERTIES EXPORT_NAME core)

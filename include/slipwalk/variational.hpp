@@ -29,6 +29,12 @@
 /// The steps between events are templates on the number type, like the state's (model.hpp): a
 /// Sensitivity of packs is the tangent of a lockstep batch's lanes (lockstep.hpp), each lane's
 /// bit for bit the one walker's. Events (cross, reset) and the start are the single walker's.
+///
+/// Between events the tangent's arithmetic is fused multiply-adds (detail::multiply_add, one
+/// rounding each), where the state's has none. Its hundred-odd operations a step compete with
+/// the state's for the floating-point units, and fused they are far fewer: in 8 lanes a map with
+/// dP/dz went from 1.65x a map alone to 1.50x. An explicit FMA rounds the same in a lane and in
+/// a walker, so the lanes stay bit-identical to it.
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
@@ -72,6 +78,15 @@ struct TangentRow {
 };
 
 namespace detail {
+/// c a + b, element by element, each rounded once.
+template <class T, int C>
+SLIPWALK_INLINE TangentRow<T, C> multiply_add(const T& c, const TangentRow<T, C>& a,
+                                              const TangentRow<T, C>& b) {
+  TangentRow<T, C> r;
+  for (int j = 0; j < C; ++j) r(j) = multiply_add(c, a(j), b(j));
+  return r;
+}
+
 /// a where m, else b, element by element.
 template <class M, class T, int C>
 SLIPWALK_INLINE TangentRow<T, C> select(const M& m, const TangentRow<T, C>& a, const TangentRow<T, C>& b) {
@@ -86,7 +101,7 @@ template <int P, class T = double>
 struct LegTerms {
   typename detail::MaskOf<T>::type on; ///< in contact and pulling (a clipped slack leg has no force)
   T h_xx;                              ///< H [1/s^2]
-  T minus_h_xy;                        ///< -H_xy = c (x - x_toe) y, c = (k/m) l0 / l^3 [1/s^2]
+  T h_xy;                              ///< H_xy = -c (x - x_toe) y, c = (k/m) l0 / l^3 [1/s^2]
   T h_yy;
   T dx;                          ///< x - x_toe [m]
   T y;                           ///< [m]
@@ -104,12 +119,13 @@ struct LegsTerms {
 template <int P, class T = double>
 struct TangentFlow {
   using Row = TangentRow<T, 2 + P>;
-  std::array<Row, 4> d{};                         ///< the rows of D: d(x, y, vx, vy)/dq
-  std::array<Row, 4> pending{};                   ///< D at the end of the last step, until accepted
+  /// The rows of D, d(x, y, vx, vy)/dq, at the next step's start and at the last step's end
+  /// (pending until accepted), as legs.
+  std::array<std::array<Row, 4>, 2> d{};
   Row lead{};                                     ///< d x_lead / dq
   Row trail{};                                    ///< d x_trail / dq
   std::array<LegsTerms<P, T>, 2> legs{};          ///< at the next step's start and at the last step's end
-  int start = 0;                                  ///< which of legs is the start's
+  int start = 0;                                  ///< which of d and legs is the start's
   typename detail::MaskOf<T>::type start_known{}; ///< the start's legs are of the current state and contacts
 };
 
@@ -150,11 +166,10 @@ class Sensitivity {
   /// A pack's lane i, as the walker's flow (the start's legs first).
   Lane lane(int i) const {
     Lane out;
-    const auto rows = [&](auto& to, const auto& from) {
-      for (std::size_t r = 0; r < to.size(); ++r) to[r] = lane_of(from[r], i);
-    };
-    rows(out.d, flow_.d);
-    rows(out.pending, flow_.pending);
+    for (std::size_t r = 0; r < 4; ++r) {
+      out.d[0][r] = lane_of(flow_.d[static_cast<std::size_t>(flow_.start)][r], i);
+      out.d[1][r] = lane_of(flow_.d[static_cast<std::size_t>(1 - flow_.start)][r], i);
+    }
     out.lead = lane_of(flow_.lead, i);
     out.trail = lane_of(flow_.trail, i);
     out.legs[0] = lane_of(flow_.legs[static_cast<std::size_t>(flow_.start)], i);
@@ -167,8 +182,10 @@ class Sensitivity {
   /// Sets a pack's lane i from a walker's flow.
   void set_lane(int i, const Lane& in) {
     for (std::size_t r = 0; r < 4; ++r) {
-      set_lane_of(flow_.d[r], i, in.d[r]);
-      set_lane_of(flow_.pending[r], i, in.pending[r]);
+      set_lane_of(flow_.d[static_cast<std::size_t>(flow_.start)][r], i,
+                  in.d[static_cast<std::size_t>(in.start)][r]);
+      set_lane_of(flow_.d[static_cast<std::size_t>(1 - flow_.start)][r], i,
+                  in.d[static_cast<std::size_t>(1 - in.start)][r]);
     }
     set_lane_of(flow_.lead, i, in.lead);
     set_lane_of(flow_.trail, i, in.trail);
@@ -220,8 +237,8 @@ class Sensitivity {
   /// velocity rows' rates need the legs' H.
   SLIPWALK_INLINE State<T> step(const State<T>& s, const State<T>& f, double h, const Mode<T, M>& mode,
                                 Clipping clip, Evaluation<T>& at_end) {
-    // k/m / l0^2, the factor of H's u u^T term per (l0/l)^3.
-    const T c0 = mode.model.stiffness_per_mass / (mode.model.rest_length * mode.model.rest_length);
+    // -(k/m) / l0^2, the factor of H's u u^T term per (l0/l)^3.
+    const T c0 = -mode.model.stiffness_per_mass / (mode.model.rest_length * mode.model.rest_length);
     const auto evaluate_at = [&](const State<T>& x, Legs& legs) SLIPWALK_INLINE_LAMBDA {
       legs.lead.on = M(false);
       legs.trail.on = M(false);
@@ -256,10 +273,11 @@ class Sensitivity {
     std::array<Row, 3> w;
     std::array<Row, 3> ku;
     std::array<Row, 3> kw;
-    Row xs = x0 + T(half) * u0; // the positions at the stage being evaluated
-    Row ys = y0 + T(half) * w0;
-    u[0] = u0 + T(half) * ku1;
-    w[0] = w0 + T(half) * kw1;
+    using detail::multiply_add;
+    Row xs = multiply_add(T(half), u0, x0); // the positions at the stage being evaluated
+    Row ys = multiply_add(T(half), w0, y0);
+    u[0] = multiply_add(T(half), ku1, u0);
+    w[0] = multiply_add(T(half), kw1, w0);
     std::size_t stage = 0;
     const State<T> end = rk4_step(
         [&](const State<T>& x) SLIPWALK_INLINE_LAMBDA {
@@ -269,29 +287,33 @@ class Sensitivity {
           rate(legs, xs, ys, clip.lead, ku[i], kw[i]);
           if (i < 2) { // the next stage's rows, as rk4_step moves the state: by h/2, then h
             const T a(i == 0 ? half : h);
-            xs = x0 + a * u[i];
-            ys = y0 + a * w[i];
-            u[i + 1] = u0 + a * ku[i];
-            w[i + 1] = w0 + a * kw[i];
+            xs = multiply_add(a, u[i], x0);
+            ys = multiply_add(a, w[i], y0);
+            u[i + 1] = multiply_add(a, ku[i], u0);
+            w[i + 1] = multiply_add(a, kw[i], w0);
           }
           return e.derivative;
         },
         s, f, h);
     at_end = evaluate_at(end, flow_.legs[static_cast<std::size_t>(1 - flow_.start)]);
-    // RK4's combination, in rk4_step's order of operations.
+    // RK4's combination, k1 + 2 k2 + 2 k3 + k4 in rk4_step's order.
     const T sixth(h / 6.0);
     const T two(2.0);
-    flow_.pending[0] = x0 + sixth * (u0 + two * u[0] + two * u[1] + u[2]);
-    flow_.pending[1] = y0 + sixth * (w0 + two * w[0] + two * w[1] + w[2]);
-    flow_.pending[2] = u0 + sixth * (ku1 + two * ku[0] + two * ku[1] + ku[2]);
-    flow_.pending[3] = w0 + sixth * (kw1 + two * kw[0] + two * kw[1] + kw[2]);
+    std::array<Row, 4>& pending = flow_.d[static_cast<std::size_t>(1 - flow_.start)];
+    const auto combine = [&](const Row& z, const Row& k1,
+                             const std::array<Row, 3>& k) SLIPWALK_INLINE_LAMBDA {
+      return multiply_add(sixth, multiply_add(two, k[1], multiply_add(two, k[0], k1)) + k[2], z);
+    };
+    pending[0] = combine(x0, u0, u);
+    pending[1] = combine(y0, w0, w);
+    pending[2] = combine(u0, ku1, ku);
+    pending[3] = combine(w0, kw1, kw);
     return end;
   }
 
-  /// Takes the pending end of the last step; the legs at its end are the next step's first
-  /// stage's.
+  /// Takes the pending end of the last step: D and the legs at its end become the next step's
+  /// start (a flip of `start`, no copy).
   SLIPWALK_INLINE void accept() {
-    flow_.d = flow_.pending;
     flow_.start = 1 - flow_.start;
     flow_.start_known = M(true);
   }
@@ -331,11 +353,13 @@ class Sensitivity {
   }
 
  private:
-  Row& d(int i) { return flow_.d[static_cast<std::size_t>(i)]; }
-  const Row& d(int i) const { return flow_.d[static_cast<std::size_t>(i)]; }
+  Row& d(int i) { return flow_.d[static_cast<std::size_t>(flow_.start)][static_cast<std::size_t>(i)]; }
+  const Row& d(int i) const {
+    return flow_.d[static_cast<std::size_t>(flow_.start)][static_cast<std::size_t>(i)];
+  }
 
   /// The terms `t` of a leg in contact where `in_contact`, with its toe at `toe`, pulling with
-  /// `pull` at state s; c0 is (k/m) / l0^2. Written in place: a copy of a struct just written
+  /// `pull` at state s; c0 is -(k/m) / l0^2. Written in place: a copy of a struct just written
   /// field by field stalls on its stores. Computed in every lane; `on` says where they count.
   SLIPWALK_INLINE void set_leg_terms(LegTerms<P, T>& t, const State<T>& s, const T& toe,
                                      const LegPull<T>& pull, const M& in_contact, bool clipped, const T& c0,
@@ -344,11 +368,12 @@ class Sensitivity {
     t.on = clipped ? in_contact && !(pull.ratio < 1.0) : in_contact;
     t.dx = s.x - toe;
     t.y = s.y;
-    const T c = c0 * (pull.ratio * pull.ratio * pull.ratio);
+    using detail::multiply_add;
+    const T c = c0 * (pull.ratio * pull.ratio * pull.ratio); // -(k/m) l0 / l^3
     const T c_dx = c * t.dx;
-    t.h_xx = pull.per_length - c_dx * t.dx;
-    t.minus_h_xy = c_dx * s.y;
-    t.h_yy = pull.per_length - c * s.y * s.y;
+    t.h_xx = multiply_add(c_dx, t.dx, pull.per_length);
+    t.h_xy = c_dx * s.y;
+    t.h_yy = multiply_add(c * s.y, s.y, pull.per_length);
     for (int j = 0; j < P; ++j) {
       T per_length(0.0);
       switch (parameters_[j]) {
@@ -365,12 +390,13 @@ class Sensitivity {
   /// the leading leg's terms where it pulls, the trailing leg's added where it does.
   SLIPWALK_INLINE void rate(const Legs& legs, const Row& x, const Row& y, bool lead_clipped, Row& du,
                             Row& dw) const {
+    using detail::multiply_add;
     using detail::select;
     {
       const LegTerms<P, T>& t = legs.lead;
       const Row dx = x - flow_.lead;
-      Row u = t.h_xx * dx - t.minus_h_xy * y;
-      Row w = t.h_yy * y - t.minus_h_xy * dx;
+      Row u = multiply_add(t.h_xy, y, t.h_xx * dx);
+      Row w = multiply_add(t.h_xy, dx, t.h_yy * y);
       add_parameter_terms(t, u, w);
       du = lead_clipped ? select(t.on, u, Row{}) : u; // unclipped, the leading leg always pulls
       dw = lead_clipped ? select(t.on, w, Row{}) : w;
@@ -378,8 +404,8 @@ class Sensitivity {
     if (detail::any_of(legs.trail.on)) { // else its terms were not computed at all
       const LegTerms<P, T>& t = legs.trail;
       const Row dx = x - flow_.trail;
-      Row u = du + (t.h_xx * dx - t.minus_h_xy * y);
-      Row w = dw + (t.h_yy * y - t.minus_h_xy * dx);
+      Row u = multiply_add(t.h_xy, y, multiply_add(t.h_xx, dx, du));
+      Row w = multiply_add(t.h_xy, dx, multiply_add(t.h_yy, y, dw));
       add_parameter_terms(t, u, w);
       du = select(t.on, u, du);
       dw = select(t.on, w, dw);
@@ -392,8 +418,8 @@ class Sensitivity {
   /// A leg's part of da/dp: d(per_length)/dp (x - x_toe, y).
   SLIPWALK_INLINE static void add_parameter_terms(const LegTerms<P, T>& t, Row& du, Row& dw) {
     for (int j = 0; j < P; ++j) {
-      du(2 + j) = du(2 + j) + t.per_length_p[static_cast<std::size_t>(j)] * t.dx;
-      dw(2 + j) = dw(2 + j) + t.per_length_p[static_cast<std::size_t>(j)] * t.y;
+      du(2 + j) = detail::multiply_add(t.per_length_p[static_cast<std::size_t>(j)], t.dx, du(2 + j));
+      dw(2 + j) = detail::multiply_add(t.per_length_p[static_cast<std::size_t>(j)], t.y, dw(2 + j));
     }
   }
 
@@ -404,7 +430,7 @@ class Sensitivity {
       LegTerms<P, T> r;
       r.on = (m && x.on) || (!m && y.on);
       r.h_xx = select(m, x.h_xx, y.h_xx);
-      r.minus_h_xy = select(m, x.minus_h_xy, y.minus_h_xy);
+      r.h_xy = select(m, x.h_xy, y.h_xy);
       r.h_yy = select(m, x.h_yy, y.h_yy);
       r.dx = select(m, x.dx, y.dx);
       r.y = select(m, x.y, y.y);
@@ -428,7 +454,7 @@ class Sensitivity {
     const auto one = [&](const LegTerms<P, T>& t) {
       LegTerms<P> out{detail::lane(t.on, i),
                       detail::lane(t.h_xx, i),
-                      detail::lane(t.minus_h_xy, i),
+                      detail::lane(t.h_xy, i),
                       detail::lane(t.h_yy, i),
                       detail::lane(t.dx, i),
                       detail::lane(t.y, i),
@@ -442,7 +468,7 @@ class Sensitivity {
     const auto one = [&](LegTerms<P, T>& t, const LegTerms<P>& x) {
       detail::set_lane(t.on, i, x.on);
       detail::set_lane(t.h_xx, i, x.h_xx);
-      detail::set_lane(t.minus_h_xy, i, x.minus_h_xy);
+      detail::set_lane(t.h_xy, i, x.h_xy);
       detail::set_lane(t.h_yy, i, x.h_yy);
       detail::set_lane(t.dx, i, x.dx);
       detail::set_lane(t.y, i, x.y);

@@ -9,6 +9,8 @@
 /// rounded vector instructions. Where the library is missing, or CMake's configure-time check
 /// (cmake/SlipwalkSimd.cmake) found that it computes wrong results with this compiler, the build
 /// defines SLIPWALK_SIMD=0 and every walker runs in a lane of its own (kLanes = 1).
+#include <cmath>
+
 #include <slipwalk/detail/inline.hpp>
 
 #ifndef SLIPWALK_SIMD
@@ -21,6 +23,9 @@
 
 #if SLIPWALK_SIMD
 #include <experimental/simd>
+#if defined(__FMA__) || defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 #endif
 
 namespace slipwalk::detail {
@@ -46,6 +51,8 @@ SLIPWALK_INLINE bool any_of(bool m) { return m; }
 SLIPWALK_INLINE bool all_of(bool m) { return m; }
 SLIPWALK_INLINE bool none_of(bool m) { return !m; }
 SLIPWALK_INLINE double select(bool m, double a, double b) { return m ? a : b; }
+/// a b + c, rounded once.
+SLIPWALK_INLINE double multiply_add(double a, double b, double c) { return std::fma(a, b, c); }
 SLIPWALK_INLINE double lane(double p, int) { return p; }
 SLIPWALK_INLINE bool lane(bool m, int) { return m; }
 SLIPWALK_INLINE void set_lane(double& p, int, double v) { p = v; }
@@ -86,6 +93,25 @@ SLIPWALK_INLINE stdx::simd<double, Abi> select(const stdx::simd_mask<double, Abi
   stdx::simd<double, Abi> r = b;
   where(m, r) = a;
   return r;
+}
+/// a b + c, rounded once: the FMA instruction of the pack's width where the machine has it
+/// (libstdc++'s stdx::fma computes lane by lane where it cannot tell).
+template <class Abi>
+SLIPWALK_INLINE stdx::simd<double, Abi> multiply_add(const stdx::simd<double, Abi>& a,
+                                                     const stdx::simd<double, Abi>& b,
+                                                     const stdx::simd<double, Abi>& c) {
+  using P = stdx::simd<double, Abi>;
+#if defined(__AVX512F__)
+  if constexpr (requires { static_cast<__m512d>(a); })
+    return P(_mm512_fmadd_pd(static_cast<__m512d>(a), static_cast<__m512d>(b), static_cast<__m512d>(c)));
+#endif
+#if defined(__FMA__)
+  if constexpr (requires { static_cast<__m256d>(a); })
+    return P(_mm256_fmadd_pd(static_cast<__m256d>(a), static_cast<__m256d>(b), static_cast<__m256d>(c)));
+  if constexpr (requires { static_cast<__m128d>(a); })
+    return P(_mm_fmadd_pd(static_cast<__m128d>(a), static_cast<__m128d>(b), static_cast<__m128d>(c)));
+#endif
+  return stdx::fma(a, b, c);
 }
 template <class Abi>
 SLIPWALK_INLINE double lane(const stdx::simd<double, Abi>& p, int i) {
