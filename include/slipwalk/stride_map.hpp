@@ -119,19 +119,6 @@ struct LongestLead {
 };
 } // namespace detail
 
-/// P(z): one stride from the VLO state `z` at energy `energy` [J]. Only `settings`' goal is
-/// ignored (it is one stride).
-template <class Walkers = Rk4Walkers>
-Stride stride(const WalkSettings& settings, double energy, VloState z, const Walkers& walkers = {}) {
-  WalkSettings one = settings;
-  one.goal = {1, 0};
-  Stride result;
-  detail::NextVlo observer{&result};
-  auto walker = walkers(one, energy, z);
-  result.status = walker.run(observer);
-  return result;
-}
-
 /// The leading leg's longest [m] over the stride from z at an interior maximum of its length
 /// (detail::LongestLead), 0 where it has none: where it reaches l0 the stride starts to fail
 /// with flight (under the physical rules). One stride of its own, one walker.
@@ -157,18 +144,30 @@ struct MapJob {
   Walker walker;
   NextVlo observer;
 };
+
+/// P(z) by a walker of `walkers` on its own.
+template <class Walkers>
+Stride walker_stride(const WalkSettings& settings, double energy, VloState z, const Walkers& walkers) {
+  WalkSettings one = settings;
+  one.goal = {1, 0};
+  Stride result;
+  NextVlo observer{&result};
+  auto walker = walkers(one, energy, z);
+  result.status = walker.run(observer);
+  return result;
+}
 } // namespace detail
 
-/// P at each of `zs`, into `out` (as many): RK4 walkers in one lockstep batch, other walkers one
-/// after the other.
-template <class Walkers = Rk4Walkers>
+/// P at each of `zs`, into `out` (as many): RK4 walkers in one lockstep batch of L lanes, other
+/// walkers one after the other.
+template <class Walkers = Rk4Walkers, int L = kLanes>
 void strides(const WalkSettings& settings, double energy, std::span<const VloState> zs, std::span<Stride> out,
              const Walkers& walkers = {}) {
   if constexpr (std::is_same_v<Walkers, Rk4Walkers>) {
     WalkSettings one = settings;
     one.goal = {1, 0};
     std::size_t next = 0;
-    Lockstep<kLanes, detail::MapJob>::run(
+    Lockstep<L, detail::MapJob>::run(
         [&](std::optional<detail::MapJob>& job) {
           if (next == zs.size()) return false;
           out[next] = {};
@@ -178,7 +177,23 @@ void strides(const WalkSettings& settings, double energy, std::span<const VloSta
         },
         [&](detail::MapJob& job) { job.observer.out->status = job.walker.status(); });
   } else {
-    for (std::size_t i = 0; i < zs.size(); ++i) out[i] = stride(settings, energy, zs[i], walkers);
+    for (std::size_t i = 0; i < zs.size(); ++i)
+      out[i] = detail::walker_stride(settings, energy, zs[i], walkers);
+  }
+}
+
+/// P(z): one stride from the VLO state `z` at energy `energy` [J]. Only `settings`' goal is
+/// ignored (it is one stride). An RK4 walker takes it in a lockstep of one lane, whose loop
+/// between events (the flow in locals, the lanes' step check) is faster than the walker's own
+/// step() and gives the same stride bit for bit.
+template <class Walkers = Rk4Walkers>
+Stride stride(const WalkSettings& settings, double energy, VloState z, const Walkers& walkers = {}) {
+  if constexpr (std::is_same_v<Walkers, Rk4Walkers>) {
+    Stride result;
+    strides<Rk4Walkers, 1>(settings, energy, std::span<const VloState>(&z, 1), std::span<Stride>(&result, 1));
+    return result;
+  } else {
+    return detail::walker_stride(settings, energy, z, walkers);
   }
 }
 
@@ -277,13 +292,23 @@ struct VariationalJob {
   }
 };
 
-/// One stride of a walker with the tangent in `parameters`, its derivatives read at the VLO.
+/// One stride of a walker with the tangent in `parameters`, its derivatives read at the VLO; in
+/// a lockstep of one lane, as stride() takes it (there the tangent's steps cost half as much as
+/// in the walker's own step(), whose state and tangent go through memory at every step).
 template <int P>
 StrideDerivatives variational_stride(const WalkSettings& settings, double energy, VloState z,
                                      const std::array<Parameter, P>& parameters) {
-  VariationalJob<P> job(settings, energy, z, parameters);
-  job.walker.run(job.observer);
-  return job.finish();
+  StrideDerivatives out;
+  bool given = false;
+  Lockstep<1, VariationalJob<P>>::run(
+      [&](std::optional<VariationalJob<P>>& job) {
+        if (given) return false;
+        given = true;
+        job.emplace(settings, energy, z, parameters);
+        return true;
+      },
+      [&](VariationalJob<P>& job) { out = job.finish(); });
+  return out;
 }
 
 } // namespace detail
