@@ -340,9 +340,10 @@ int main(int argc, char** argv) {
               kLanes, lockstep_1.wall * 1e9 / steps / kernel_at_lanes, kLanes);
 
   {
-    // The stride map at the seed scan's fixed points (map dt 1e-4 s), one walker at a time: P
-    // alone, P with dP/dz by the variational equations, with one parameter column more, and by
-    // Richardson-extrapolated differences (the 8 strides of its stencils in lockstep batches).
+    // The stride map at the seed scan's fixed points (map dt 1e-4 s), one map at a time (stride
+    // and stride_derivatives, each a lockstep of one lane): P alone, P with dP/dz by the
+    // variational equations, with one parameter column more, and by Richardson-extrapolated
+    // differences (the 8 strides of its stencils in lockstep batches).
     const ScanFixedPoints fp = fixed_points_from_scan(spec, r, 1e-4);
     const auto each_gait = [&](const auto& f) {
       return median_time(repeats, [&] {
