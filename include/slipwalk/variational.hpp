@@ -32,9 +32,9 @@
 ///
 /// Between events the tangent's arithmetic is fused multiply-adds (detail::multiply_add, one
 /// rounding each), where the state's has none. Its hundred-odd operations a step compete with
-/// the state's for the floating-point units, and fused they are far fewer: in 8 lanes a map with
-/// dP/dz went from 1.65x a map alone to 1.50x. An explicit FMA rounds the same in a lane and in
-/// a walker, so the lanes stay bit-identical to it.
+/// the state's for the floating-point units, and fused they are far fewer (with the rows
+/// double-buffered, a map with dP/dz in 8 lanes fell from 1.65x a map alone to 1.45x). An
+/// explicit FMA rounds the same in a lane and in a walker, so the lanes stay bit-identical to it.
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
@@ -238,19 +238,20 @@ class Sensitivity {
   SLIPWALK_INLINE State<T> step(const State<T>& s, const State<T>& f, double h, const Mode<T, M>& mode,
                                 Clipping clip, Evaluation<T>& at_end) {
     // -(k/m) / l0^2, the factor of H's u u^T term per (l0/l)^3.
-    const T c0 = -mode.model.stiffness_per_mass / (mode.model.rest_length * mode.model.rest_length);
+    const T minus_c0 = -mode.model.stiffness_per_mass / (mode.model.rest_length * mode.model.rest_length);
     const auto evaluate_at = [&](const State<T>& x, Legs& legs) SLIPWALK_INLINE_LAMBDA {
       legs.lead.on = M(false);
       legs.trail.on = M(false);
-      return evaluate(
-          x, mode.contacts, mode.model, clip, [&](Leg leg, const LegPull<T>& pull) SLIPWALK_INLINE_LAMBDA {
-            if (leg == Leg::lead) {
-              set_leg_terms(legs.lead, x, mode.contacts.lead_toe, pull, M(true), clip.lead, c0, mode.model);
-            } else {
-              set_leg_terms(legs.trail, x, mode.contacts.trail_toe, pull, mode.contacts.double_support,
-                            clip.trail, c0, mode.model);
-            }
-          });
+      return evaluate(x, mode.contacts, mode.model, clip,
+                      [&](Leg leg, const LegPull<T>& pull) SLIPWALK_INLINE_LAMBDA {
+                        if (leg == Leg::lead) {
+                          set_leg_terms(legs.lead, x, mode.contacts.lead_toe, pull, M(true), clip.lead,
+                                        minus_c0, mode.model);
+                        } else {
+                          set_leg_terms(legs.trail, x, mode.contacts.trail_toe, pull,
+                                        mode.contacts.double_support, clip.trail, minus_c0, mode.model);
+                        }
+                      });
     };
     Legs& start = flow_.legs[static_cast<std::size_t>(flow_.start)];
     if (!detail::all_of(flow_.start_known)) { // after an event: the new contacts' legs at s
@@ -359,21 +360,22 @@ class Sensitivity {
   }
 
   /// The terms `t` of a leg in contact where `in_contact`, with its toe at `toe`, pulling with
-  /// `pull` at state s; c0 is -(k/m) / l0^2. Written in place: a copy of a struct just written
-  /// field by field stalls on its stores. Computed in every lane; `on` says where they count.
+  /// `pull` at state s; minus_c0 is -(k/m) / l0^2. Written in place: a copy of a struct just
+  /// written field by field stalls on its stores. Computed in every lane; `on` says where they
+  /// count.
   SLIPWALK_INLINE void set_leg_terms(LegTerms<P, T>& t, const State<T>& s, const T& toe,
-                                     const LegPull<T>& pull, const M& in_contact, bool clipped, const T& c0,
-                                     const ModelConstants<T>& m) const {
+                                     const LegPull<T>& pull, const M& in_contact, bool clipped,
+                                     const T& minus_c0, const ModelConstants<T>& m) const {
     // A branch on the uniform flag rather than mask logic in every lane (see step_end_fires).
     t.on = clipped ? in_contact && !(pull.ratio < 1.0) : in_contact;
     t.dx = s.x - toe;
     t.y = s.y;
     using detail::multiply_add;
-    const T c = c0 * (pull.ratio * pull.ratio * pull.ratio); // -(k/m) l0 / l^3
-    const T c_dx = c * t.dx;
-    t.h_xx = multiply_add(c_dx, t.dx, pull.per_length);
-    t.h_xy = c_dx * s.y;
-    t.h_yy = multiply_add(c * s.y, s.y, pull.per_length);
+    const T minus_c = minus_c0 * (pull.ratio * pull.ratio * pull.ratio);
+    const T minus_c_dx = minus_c * t.dx;
+    t.h_xx = multiply_add(minus_c_dx, t.dx, pull.per_length);
+    t.h_xy = minus_c_dx * s.y;
+    t.h_yy = multiply_add(minus_c * s.y, s.y, pull.per_length);
     for (int j = 0; j < P; ++j) {
       T per_length(0.0);
       switch (parameters_[j]) {

@@ -94,8 +94,9 @@ SLIPWALK_INLINE stdx::simd<double, Abi> select(const stdx::simd_mask<double, Abi
   where(m, r) = a;
   return r;
 }
-/// a b + c, rounded once: the FMA instruction of the pack's width where the machine has it
-/// (libstdc++'s stdx::fma computes lane by lane where it cannot tell).
+/// a b + c, rounded once: the FMA instruction of the pack's width where the machine has it.
+/// (libstdc++ 12's stdx::fma is written lane by lane, and in the tangent's step GCC does not
+/// turn it back into one instruction: eight scalar FMAs and their shuffles.)
 template <class Abi>
 SLIPWALK_INLINE stdx::simd<double, Abi> multiply_add(const stdx::simd<double, Abi>& a,
                                                      const stdx::simd<double, Abi>& b,
