@@ -163,7 +163,7 @@ class Sensitivity {
   const Lane& flow() const { return flow_; }
   void resume(const Lane& flow) { flow_ = flow; }
 
-  /// A pack's lane i, as the walker's flow (the start's legs first).
+  /// A pack's lane i, as the walker's flow (the start's rows and legs first).
   Lane lane(int i) const {
     Lane out;
     for (std::size_t r = 0; r < 4; ++r) {
