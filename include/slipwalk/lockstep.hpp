@@ -181,24 +181,37 @@ class Lockstep {
     const auto derivative = [&](const State<Pack>& s) SLIPWALK_INLINE_LAMBDA {
       return evaluate(s, mode.contacts, mode.model, clipping).derivative;
     };
+    // The step that some lane hands over. Each step's values are the loop body's own and are
+    // copied here only at the break: with the loop writing these, GCC kept them in memory, and
+    // every step's chain of dependent operations ran through stores and reloads (the scan took
+    // 12 % longer).
     State<Pack> end;
     Evaluation<Pack> e;
     StepFires<Mask> check;
     Mask handover;
     for (;;) {
+      State<Pack> step_end;
+      Evaluation<Pack> step_e;
       if constexpr (kTangent) {
-        end = tangent_.step(flow.s, flow.f, dt, mode, clipping, e);
+        step_end = tangent_.step(flow.s, flow.f, dt, mode, clipping, step_e);
       } else {
-        end = rk4_step(derivative, flow.s, flow.f, dt);
-        e = evaluate(end, mode.contacts, mode.model, clipping);
+        step_end = rk4_step(derivative, flow.s, flow.f, dt);
+        step_e = evaluate(step_end, mode.contacts, mode.model, clipping);
       }
-      check = step_end_fires(flow, mode, end, e, rules, dt, max_stride_time);
-      handover = active && (check.any || check.timeout);
+      const StepFires<Mask> step_check =
+          step_end_fires(flow, mode, step_end, step_e, rules, dt, max_stride_time);
+      const Mask step_handover = active && (step_check.any || step_check.timeout);
       ++pack_steps;
-      if (detail::any_of(handover)) break;
+      if (detail::any_of(step_handover)) {
+        end = step_end;
+        e = step_e;
+        check = step_check;
+        handover = step_handover;
+        break;
+      }
       // No lane hands over: every active lane accepts, by a mask known before the step, so the
       // next step does not wait for this one's guards.
-      accept_step(flow, mode, end, e, active, check.armed, dt);
+      accept_step(flow, mode, step_end, step_e, active, step_check.armed, dt);
       if constexpr (kTangent) tangent_.accept();
       steps = detail::select(active, steps + 1.0, steps);
     }

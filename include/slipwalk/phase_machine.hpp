@@ -209,10 +209,11 @@ class PhaseMachine {
   template <class Observer>
   void begin(Observer& observer) {
     started_ = true;
-    if (status_ == Status::running) switch_phase(Phase::single_after_vlo);
+    Evaluation<> e{};
+    if (status_ == Status::running) e = switch_phase(Phase::single_after_vlo);
     emit(observer, EventKind::start, lead_toe(), 0.0, 0);
     if (status_ == Status::running) {
-      check_entry(observer, std::nullopt);
+      check_entry(observer, e, std::nullopt);
     } else {
       emit(observer, EventKind::end, lead_toe(), 0.0, 0);
     }
@@ -232,13 +233,14 @@ class PhaseMachine {
     const GuardRule& r = rule_of(g);
     if (!r.transition) return finish(r.status, observer);
     Contacts<>& c = mode_.contacts;
+    Evaluation<> e;
     switch (r.event) {
     case EventKind::vlo: {
       ++strides_;
       const double step_length = c.lead_toe - last_vlo_toe_;
       last_vlo_toe_ = c.lead_toe;
       mode_.last_vlo_time = flow_.t;
-      switch_phase(r.next);
+      e = switch_phase(r.next);
       integrator_reset(r);
       emit(observer, EventKind::vlo, c.lead_toe, step_length, strides_);
       if (strides_ == settings_.goal.strides) return finish(Status::ok, observer);
@@ -248,18 +250,18 @@ class PhaseMachine {
       c.trail_toe = c.lead_toe;
       c.lead_toe = flow_.s.x + touchdown_reach_;
       ++steps_;
-      switch_phase(r.next);
+      e = switch_phase(r.next);
       integrator_reset(r);
       emit(observer, EventKind::touchdown, c.lead_toe, 0.0, steps_);
       if (steps_ == settings_.goal.steps) return finish(Status::ok, observer);
       break;
     default: // take-off
-      switch_phase(r.next);
+      e = switch_phase(r.next);
       integrator_reset(r);
       emit(observer, EventKind::takeoff, c.trail_toe, 0.0, 0);
       break;
     }
-    check_entry(observer, r.leaves_zero);
+    check_entry(observer, e, r.leaves_zero);
   }
 
   /// Tells the integrator of the reset of transition r, if it keeps something that follows the
@@ -270,8 +272,9 @@ class PhaseMachine {
   }
 
   /// Switches to phase p at the current state: the derivative with the new contacts, and the
-  /// energy check.
-  void switch_phase(Phase p) {
+  /// energy check. Returns the state's evaluation with the new contacts, which stays the
+  /// phase's entry evaluation (check_entry) as the reset moves neither the state nor a toe.
+  Evaluation<> switch_phase(Phase p) {
     phase_ = p;
     mode_.before_vlo = p == Phase::single_before_vlo;
     mode_.after_vlo = p == Phase::single_after_vlo;
@@ -279,6 +282,7 @@ class PhaseMachine {
     const Evaluation<> e = evaluate(flow_.s);
     flow_.f = e.derivative;
     track_energy(e);
+    return e;
   }
 
   /// The side a guard that is exactly zero at the current state moves to (guards.hpp).
@@ -287,10 +291,10 @@ class PhaseMachine {
   }
 
   /// Where a phase begins: its failures judged, its transition armed, or taken at once (see
-  /// guards.hpp). `zeroed` is the guard the reset that began the phase left at zero exactly.
+  /// guards.hpp), with `e` the evaluation at the current state. `zeroed` is the guard the reset
+  /// that began the phase left at zero exactly.
   template <class Observer>
-  void check_entry(Observer& observer, std::optional<Guard> zeroed) {
-    const Evaluation<> e = evaluate(flow_.s);
+  void check_entry(Observer& observer, const Evaluation<>& e, std::optional<Guard> zeroed) {
     std::optional<Guard> transition;
     for (const GuardRule& r : kGuardRules) {
       if (!active(r, phase_, settings_.rules)) continue;
