@@ -138,8 +138,8 @@ namespace slipwalk {
 
 /// Lanes of a lockstep batch: as many as the widest native vector of doubles holds, chosen at
 /// build time (the Release build compiles for this machine, -march=native). Measured on AVX-512
-/// (AMD EPYC), ns per RK4 step of the seed scan in one run: 8 lanes 9.7, 4 lanes 21.1,
-/// one walker alone 62.1. A step is bound by the latency of its chain of square roots and
+/// (AMD EPYC), ns per RK4 step of the seed scan in one run: 8 lanes 7.5, 4 lanes 13.3,
+/// one walker alone 55.5. A step is bound by the latency of its chain of square roots and
 /// divisions, which more lanes in one instruction share; wider than native (16 lanes, emulated
 /// by fixed_size) GCC 12 no longer inlines the packs' operations and a step costs 8 times more.
 #if SLIPWALK_SIMD
