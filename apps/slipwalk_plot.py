@@ -33,6 +33,7 @@ Files are written under a temporary name and renamed into place. Bad input ends 
 """
 import argparse
 import os
+import stat
 import sys
 
 import matplotlib
@@ -95,17 +96,55 @@ def open_file(path, kind):
     return f
 
 
+#: The variables (and dimensions) the files store as integers: counts, indices, enumerations and
+#: flags. Every other variable the figures read is floating-point.
+INTEGER_VARIABLES = frozenset((
+    "bifurcation", "branch", "branch_kind", "branch_of_point", "branch_parameter", "branch_parent", "candidate",
+    "candidate_fixed_point", "curve", "curve_continues", "curve_end", "curve_end_reason", "curve_family",
+    "curve_kind", "curve_of_point", "curve_origin", "curve_point", "curve_start_reason", "eig", "end_reason",
+    "end_status", "event", "event_count", "event_kind", "event_leg", "family", "fixed_point", "integration_steps",
+    "kind", "leg", "near_bifurcation", "newton_iterations", "phase", "point", "sample", "stable", "status", "step",
+    "steps_survived", "strides", "survival_status", "vlo", "y0_index"))
+
+
 def read(f, name):
-    """The whole variable `name` of `f` as an array."""
-    if name not in f:
+    """The whole variable `name` of `f` (a path such as "curves/curve_kind" inside a group) as
+    an array of the type the file kind stores it as."""
+    if name not in f or not isinstance(f[name], h5py.Dataset):
         raise PlotError(f"{f.filename}: has no variable {name}")
+    dtype = f[name].dtype
+    integer = name.rsplit("/", 1)[-1] in INTEGER_VARIABLES
+    if dtype.kind not in ("iu" if integer else "f"):
+        expected = "integers" if integer else "floating-point numbers"
+        raise PlotError(f"{f.filename}: variable {name} holds {dtype}, not {expected}")
     return f[name][()]
 
 
-def flag_names(dataset):
-    """{value: name} from a variable's CF flag_values and flag_meanings."""
-    values = dataset.attrs["flag_values"]
-    names = text(dataset.attrs["flag_meanings"]).split()
+def attribute(f, name, kind):
+    """The root attribute `name` of `f` as `kind` (int, float or str)."""
+    if name not in f.attrs:
+        raise PlotError(f"{f.filename}: has no attribute {name}")
+    value = f.attrs[name]
+    if kind is str:
+        if isinstance(value, (bytes, str, np.bytes_, np.str_)):
+            return text(value)
+    elif np.ndim(value) == 0 and isinstance(value, (int, float, np.integer, np.floating)):
+        if kind is float or isinstance(value, (int, np.integer)):
+            return kind(value)
+    expected = {int: "an integer", float: "a number", str: "text"}[kind]
+    raise PlotError(f"{f.filename}: attribute {name} is not {expected}")
+
+
+def flag_names(f, name):
+    """{value: name} from the CF flag_values and flag_meanings of variable `name`."""
+    read(f, name)
+    attrs = f[name].attrs
+    if "flag_values" not in attrs or "flag_meanings" not in attrs:
+        raise PlotError(f"{f.filename}: variable {name} has no flag_values and flag_meanings")
+    values = np.atleast_1d(attrs["flag_values"])
+    names = text(attrs["flag_meanings"]).split()
+    if values.dtype.kind not in "iu" or len(values) != len(names):
+        raise PlotError(f"{f.filename}: variable {name} has flag_values that do not match its flag_meanings")
     return dict(zip((int(v) for v in values), names))
 
 
@@ -113,25 +152,50 @@ def figure(kind):
     return plt.figure(figsize=FIGURE_SIZES[kind], layout="constrained")
 
 
-def check_output(path):
-    """Raises PlotError unless `path` can be written: before the work, not after it."""
+def outputs_of(path, pdf):
+    """The files a figure writes: the PNG at `path`, and with `pdf` a PDF beside it."""
+    return [(path, "png")] + ([(os.path.splitext(path)[0] + ".pdf", "pdf")] if pdf else [])
+
+
+def check_output(path, inputs):
+    """Raises PlotError unless `path` can be written, before the work rather than after it: its
+    directory exists, and it is a regular file if anything (not a directory, a device or a FIFO)
+    and none of `inputs` (the same file by device and inode, through any link or name)."""
     directory = os.path.dirname(path) or "."
     if not os.path.isdir(directory):
         raise PlotError(f"output directory {directory} does not exist")
-    if os.path.isdir(path):
+    try:
+        target = os.stat(path)
+    except FileNotFoundError:
+        if os.path.islink(path):
+            raise PlotError(f"output {path} is a symbolic link to a file that does not exist") from None
+        return
+    except OSError as e:
+        raise PlotError(f"cannot examine output {path}: {e.strerror}") from None
+    if stat.S_ISDIR(target.st_mode):
         raise PlotError(f"output {path} is a directory")
+    if not stat.S_ISREG(target.st_mode):
+        raise PlotError(f"output {path} is not a regular file")
+    for name in inputs:
+        try:
+            source = os.stat(name)
+        except OSError:
+            continue
+        if (source.st_dev, source.st_ino) == (target.st_dev, target.st_ino):
+            raise PlotError(f"output {path} is the input {name}; choose another output")
 
 
 def save(fig, path, dpi, pdf):
-    """Writes `fig` to `path` (PNG) and, with `pdf`, beside it as PDF; each whole or not at all."""
-    outputs = [(path, "png")]
-    if pdf:
-        outputs.append((os.path.splitext(path)[0] + ".pdf", "pdf"))
+    """Writes `fig` to `path` (PNG) and, with `pdf`, beside it as PDF; each whole or not at all,
+    by a temporary name and a rename. An output that is a symbolic link names its target: the
+    file it points to is replaced, and the link stays."""
+    outputs = outputs_of(path, pdf)
     for target, fmt in outputs:
-        temporary = f"{target}.partial-{os.getpid()}"
+        final = os.path.realpath(target)
+        temporary = f"{final}.partial-{os.getpid()}"
         try:
             fig.savefig(temporary, format=fmt, dpi=dpi)
-            os.replace(temporary, target)
+            os.replace(temporary, final)
         finally:
             if os.path.exists(temporary):
                 os.remove(temporary)
@@ -230,11 +294,11 @@ class Scan:
             self.y0 = read(f, "y0")  # (alpha, y0_index)
             self.y0_fraction = read(f, "y0_fraction")
             self.status = read(f, "status")
-            self.status_names = flag_names(f["status"])
+            self.status_names = flag_names(f, "status")
             self.steps_survived = read(f, "steps_survived")
-            self.survival_steps = int(f.attrs["survival_steps"])
-            self.strides = int(f.attrs["strides"])
-            self.rules = text(f.attrs["rules"])
+            self.survival_steps = attribute(f, "survival_steps", int)
+            self.strides = attribute(f, "strides", int)
+            self.rules = attribute(f, "rules", str)
 
 
 def survivors(scan):
@@ -342,14 +406,15 @@ class Axes:
 
     def __init__(self, path):
         with open_file(path, "scan") as f:
+            read(f, "status")
             status = f["status"]
             self.dims = [d[0].name.lstrip("/") for d in status.dims]
             self.coords = {d: read(f, d) for d in self.dims}
             self.y0 = read(f, "y0")  # (alpha, y0_index[, leg_length])
             self.y0_absolute = int(f.attrs.get("y0_absolute", 0)) == 1
-            self.walks = (read(f, "status") == 0) & (read(f, "steps_survived") >= int(f.attrs["survival_steps"]))
-            self.survival_steps = int(f.attrs["survival_steps"])
-            self.strides = int(f.attrs["strides"])
+            self.survival_steps = attribute(f, "survival_steps", int)
+            self.strides = attribute(f, "strides", int)
+            self.walks = (read(f, "status") == 0) & (read(f, "steps_survived") >= self.survival_steps)
             self.attrs = {k: f.attrs[k] for k in f.attrs}
 
     def axis(self, name):
@@ -425,11 +490,12 @@ def plot_walk(args):
             "t", "x", "y", "phase", "toe", "grf_vertical", "grf_horizontal", "kinetic_energy",
             "potential_energy", "spring_energy", "event_time", "event_kind", "event_x", "event_y", "event_toe",
             "event_leg")}
-        kinds = {name: value for value, name in flag_names(f["event_kind"]).items()}
-        a = {name: f.attrs[name] for name in ("energy", "alpha", "start_y", "start_vy", "dt", "mass", "gravity",
-                                              "leg_length", "t_end", "steps_taken", "strides")}
-        status = text(f.attrs["status"])
-        rules = text(f.attrs["rules"])
+        kinds = {name: value for value, name in flag_names(f, "event_kind").items()}
+        a = {name: attribute(f, name, float) for name in (
+            "energy", "alpha", "start_y", "start_vy", "dt", "mass", "gravity", "leg_length", "t_end")}
+        a.update({name: attribute(f, name, int) for name in ("steps_taken", "strides")})
+        status = attribute(f, "status", str)
+        rules = attribute(f, "rules", str)
     t = w["t"]
     kind = w["event_kind"]
     touchdowns = w["event_time"][kind == kinds["touchdown"]]
@@ -551,11 +617,11 @@ SEED_EXAMPLES = ((839.0, 1.068), (812.0, 1.236))
 UNITS = {"energy": "J", "alpha": "rad", "stiffness": "N/m", "mass": "kg", "leg_length": "m", "gravity": "m/s^2"}
 
 
-def atlas_group(f, group):
-    """{variable: array} of one group of an atlas file."""
-    if group not in f:
+def atlas_group(f, group, names):
+    """{variable: array} of the variables `names` of one group of an atlas file."""
+    if group not in f or not isinstance(f[group], h5py.Group):
         raise PlotError(f"{f.filename}: has no group {group}")
-    return {name: f[group][name][()] for name in f[group] if isinstance(f[group][name], h5py.Dataset)}
+    return {name: read(f, f"{group}/{name}") for name in names}
 
 
 def axis_label(name):
@@ -566,11 +632,14 @@ def plot_atlas_region(args):
     with open_file(args.file, "atlas") as f:
         if text(f.attrs.get("mode", b"")) != "region":
             raise PlotError(f"{args.file}: made by gait_atlas in families mode, not --region")
-        p1, p2 = text(f.attrs["region"]).split(",")
-        branches = atlas_group(f, "branches")
-        curves = atlas_group(f, "curves")
-        kind_names = flag_names(f["curves"]["curve_kind"])
-        end_names = flag_names(f["curves"]["curve_end"])
+        region = attribute(f, "region", str).split(",")
+        if len(region) != 2:
+            raise PlotError(f"{args.file}: attribute region is not two parameter names P1,P2")
+        p1, p2 = region
+        branches = atlas_group(f, "branches", (p1, p2, "stable"))
+        curves = atlas_group(f, "curves", (p1, p2, "curve_kind", "curve_end", "curve_of_point"))
+        kind_names = flag_names(f, "curves/curve_kind")
+        end_names = flag_names(f, "curves/curve_end")
     fig = figure("atlas-region")
     ax = fig.add_subplot()
     stable = branches["stable"].astype(bool)
@@ -606,10 +675,10 @@ def plot_atlas_region(args):
 
 def plot_atlas_families(args):
     with open_file(args.file, "atlas") as f:
-        branches = atlas_group(f, "branches")
-        bifurcations = atlas_group(f, "bifurcations")
-        parameter = text(f.attrs["family_parameter"])
-        kinds = flag_names(f["bifurcations"]["kind"])
+        parameter = attribute(f, "family_parameter", str)
+        branches = atlas_group(f, "branches", (parameter, "y", "vy", "stable", "branch_of_point"))
+        bifurcations = atlas_group(f, "bifurcations", (parameter, "y", "vy", "kind"))
+        kinds = flag_names(f, "bifurcations/kind")
     fig = figure("atlas-families")
     axes = fig.subplots(1, 2)
     stable = branches["stable"].astype(bool)
@@ -686,10 +755,18 @@ def main(argv=None):
             raise PlotError(f"--dpi must be between 10 and 1000, got {args.dpi}")
         if getattr(args, "detail_steps", 1) < 1:
             raise PlotError(f"--detail-steps must be at least 1, got {args.detail_steps}")
-        check_output(args.output)
+        inputs = [name for name in (args.file, getattr(args, "fixed_points", None)) if name]
+        for output, _ in outputs_of(args.output, args.pdf):
+            check_output(output, inputs)
         written = save(args.plot(args), args.output, args.dpi, args.pdf)
     except PlotError as e:
         print(f"{PROGRAM}: error: {e}", file=sys.stderr)
+        return 1
+    except (KeyError, IndexError, ValueError, TypeError, OSError) as e:
+        # What the checks above do not foresee in a malformed file (an enumeration value outside
+        # its flags, variables of mismatched lengths) still ends in one line, with no figure.
+        print(f"{PROGRAM}: error: {args.file}: cannot draw it: {type(e).__name__}: {e}".splitlines()[0],
+              file=sys.stderr)
         return 1
     for path in written:
         print(f"wrote {path}")

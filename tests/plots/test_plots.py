@@ -303,6 +303,107 @@ class AxesPlots(PlotCase):
 
 
 class BadInput(PlotCase):
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        cls.families = os.path.join(cls.dir, "families.h5")
+        subprocess.run([GAIT_ATLAS, "--energy", "839", "--alpha", "1.15", "--vary", "alpha", "-q", "-o", cls.families],
+                       capture_output=True, check=True)
+
+    def edited_atlas(self, name, edit):
+        """A copy of the families file, `edit(f)` applied to it open for writing."""
+        path = os.path.join(self.dir, name)
+        with open(self.families, "rb") as source, open(path, "wb") as copy:
+            copy.write(source.read())
+        with h5py.File(path, "r+") as f:
+            edit(f)
+        return path
+
+    def assert_output_refused(self, says, output, *args):
+        """`args` with -o `output` end in one line saying `says`, leaving `output` as it was."""
+        def content():
+            with open(output, "rb") as f:
+                return f.read()
+
+        before = content() if os.path.isfile(output) else None
+        done = self.plot(*args, "-o", output)
+        self.assertNotEqual(done.returncode, 0)
+        self.assertEqual(done.stderr.count("\n"), 1, done.stderr)
+        self.assertTrue(done.stderr.startswith("slipwalk_plot: error: "), done.stderr)
+        self.assertIn(says, done.stderr)
+        if before is not None:
+            self.assertEqual(content(), before)
+        self.assertEqual([f for f in os.listdir(self.dir) if "partial" in f], [])
+
+    def test_an_atlas_missing_a_variable_or_attribute(self):
+        def drop_stable(f):
+            del f["branches/stable"]
+
+        def drop_parameter(f):
+            del f.attrs["family_parameter"]
+
+        def drop_flags(f):
+            del f["bifurcations/kind"].attrs["flag_meanings"]
+
+        self.assert_refused("has no variable branches/stable", "atlas-families",
+                            self.edited_atlas("no_stable.h5", drop_stable))
+        self.assert_refused("has no attribute family_parameter", "atlas-families",
+                            self.edited_atlas("no_parameter.h5", drop_parameter))
+        self.assert_refused("variable bifurcations/kind has no flag_values and flag_meanings", "atlas-families",
+                            self.edited_atlas("no_flags.h5", drop_flags))
+
+    def test_an_atlas_variable_of_the_wrong_type(self):
+        def replace(name, values):
+            def edit(f):
+                del f[name]
+                f[name] = values(len(f["branches/branch_of_point"]))
+            return edit
+
+        self.assert_refused("variable branches/stable holds float64, not integers", "atlas-families",
+                            self.edited_atlas("float_stable.h5", replace("branches/stable", lambda n: np.full(n, 0.5))))
+        self.assert_refused("variable branches/y holds |S4, not floating-point numbers", "atlas-families",
+                            self.edited_atlas("text_y.h5", replace("branches/y", lambda n: np.full(n, b"0.99"))))
+
+        def text_parameter(f):
+            f.attrs["family_parameter"] = np.float64(1.0)
+
+        self.assert_refused("attribute family_parameter is not text", "atlas-families",
+                            self.edited_atlas("number_parameter.h5", text_parameter))
+
+    def test_a_scan_attribute_of_the_wrong_type(self):
+        path = os.path.join(self.dir, "text_survival.h5")
+        with open(self.scan, "rb") as source, open(path, "wb") as copy:
+            copy.write(source.read())
+        with h5py.File(path, "r+") as f:
+            f.attrs["survival_steps"] = np.bytes_("four")
+        self.assert_refused("attribute survival_steps is not an integer", "scan", path)
+
+    def test_an_output_over_its_input(self):
+        self.assert_output_refused(f"is the input {self.walk}", self.walk, "walk", self.walk)
+        link = os.path.join(self.dir, "walk_link.h5")
+        os.symlink(self.walk, link)
+        self.assert_output_refused(f"is the input {self.walk}", link, "walk", self.walk)
+        hard = os.path.join(self.dir, "walk_hard.h5")
+        os.link(self.walk, hard)
+        self.assert_output_refused(f"is the input {self.walk}", hard, "walk", self.walk)
+        self.assert_output_refused(f"is the input {self.fixed_points}", self.fixed_points, "scan", self.scan,
+                                   "--fixed-points", self.fixed_points)
+        # The PDF beside the PNG is an output too.
+        beside = os.path.join(self.dir, "scan_as.png")
+        os.symlink(self.scan, os.path.join(self.dir, "scan_as.pdf"))
+        self.assert_output_refused(f"is the input {self.scan}", beside, "scan", self.scan, "--pdf")
+        self.assertFalse(os.path.exists(beside))
+
+    def test_an_output_that_is_no_regular_file(self):
+        fifo = os.path.join(self.dir, "fifo.png")
+        os.mkfifo(fifo)
+        self.assert_output_refused("is not a regular file", fifo, "walk", self.walk)
+        self.assert_output_refused("is not a regular file", os.devnull, "walk", self.walk)
+        self.assert_output_refused("is a directory", self.dir, "walk", self.walk)
+        dangling = os.path.join(self.dir, "dangling.png")
+        os.symlink(os.path.join(self.dir, "nowhere.png"), dangling)
+        self.assert_output_refused("symbolic link to a file that does not exist", dangling, "walk", self.walk)
+
     def test_a_file_of_another_kind(self):
         self.assert_refused("not a slipwalk scan file (slipwalk_file = 'walk')", "scan", self.walk)
         self.assert_refused("not a slipwalk walk file", "walk", self.scan)
