@@ -50,21 +50,21 @@ int main(int argc, char** argv) {
   return run_reporting("compare_scans", [&] {
     const std::string& path_a = command.a;
     const std::string& path_b = command.b;
-    const ScanFile a = read_scan_file(path_a);
-    const ScanFile b = read_scan_file(path_b);
+    const ScanFileReader a(path_a);
+    const ScanFileReader b(path_b);
     ScanComparison c;
     try {
       c = compare_scans(a, b);
     } catch (const Error& e) {
       throw Error(path_a + " and " + path_b + ": " + e.what());
     }
-    std::printf("compare_scans: A = %s (%s), B = %s (%s)\n", path_a.c_str(), describe(a.run).c_str(),
-                path_b.c_str(), describe(b.run).c_str());
+    std::printf("compare_scans: A = %s (%s), B = %s (%s)\n", path_a.c_str(), describe(a.run()).c_str(),
+                path_b.c_str(), describe(b.run()).c_str());
     std::printf(
         "%lld configurations; status differs in %lld; %lld complete their %d strides in both, and of "
         "those %lld differ in touchdowns survived\n",
         static_cast<long long>(c.configurations), static_cast<long long>(c.status_differs),
-        static_cast<long long>(c.both_completed), a.run.spec.strides,
+        static_cast<long long>(c.both_completed), a.run().spec.strides,
         static_cast<long long>(c.survival_differs));
     print_statuses(c);
     if (c.both_completed == 0) return 0;

@@ -18,13 +18,13 @@ namespace {
 
 using namespace slipwalk;
 
-/// Scan mode: the seed's criterion on the scan's grid, then Newton from each candidate;
-/// `completed` is set to the number of configurations that completed their strides.
+/// Scan mode: the seed's criterion on the scan's grid, a chunk of configurations at a time,
+/// then Newton from each candidate; `completed` is set to the number of configurations that
+/// completed their strides.
 FixedPointsReport from_scan(const FindFixedPointsCommand& c, const StopRequest& stop,
                             std::int64_t& completed) {
-  const ScanFile scan = read_scan_file(c.scan_path);
-  completed = std::count(scan.results.status.begin(), scan.results.status.end(), Status::ok);
-  const ScanSpec& spec = scan.run.spec;
+  const ScanFileReader scan(c.scan_path);
+  const ScanSpec& spec = scan.run().spec;
   if (spec.strides < 2)
     throw Error(c.scan_path + ": the seed's criterion needs a scan of at least 2 strides");
   // Its gaits are reported with one model (fixed_points.h5): a scan over vy0 is fine, one over
@@ -36,16 +36,22 @@ FixedPointsReport from_scan(const FindFixedPointsCommand& c, const StopRequest& 
           " is an axis of this scan; find_fixed_points takes scans of one model (scan each value apart)");
     }
   }
+  SeedCandidates found;
+  completed = 0;
+  for_each_chunk(scan, [&](const ScanResults& r) {
+    if (stop()) throw Interrupted();
+    completed += std::count(r.status.begin(), r.status.end(), Status::ok);
+    found.add(r);
+  });
   FixedPointsReport report{"scan",   spec.model,  spec.rules, c.integrator, c.map_dt,
                            c.newton, c.scan_path, {},         {},           0.0};
-  const ScanFixedPoints found =
-      fixed_points_from_scan(c.integrator, spec, scan.results, c.map_dt, c.newton, stop);
-  report.gaits = found.gaits;
-  for (std::size_t i = 0; i < found.candidates.size(); ++i) {
-    const std::int64_t n = found.candidates[i];
-    const GridIndex g = spec.grid.unflat(n);
+  const ScanFixedPoints gaits =
+      fixed_points_from_candidates(c.integrator, spec, found, c.map_dt, c.newton, stop);
+  report.gaits = gaits.gaits;
+  for (std::size_t i = 0; i < gaits.candidates.size(); ++i) {
+    const GridIndex g = spec.grid.unflat(gaits.candidates[i]);
     report.candidates.push_back({spec.grid.energy.value(g.energy), spec.grid.alpha.value(g.alpha),
-                                 scan.results.y_vlo[n * (spec.strides + 1)], g, found.candidate_gait[i]});
+                                 found.y0[i], g, gaits.candidate_gait[i]});
   }
   return report;
 }

@@ -152,7 +152,7 @@ int main(int argc, char** argv) {
       omp_set_num_threads(threads);
     }
     if (spec.mode == "region" && output.empty()) output = "atlas.h5";
-    if (!output.empty()) check_output_path(output, overwrite);
+    if (!output.empty()) check_output_path(output, overwrite, {config_path});
     install_interrupt_handler();
 
     const auto begin = std::chrono::steady_clock::now();
@@ -206,5 +206,5 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "gait_atlas: error: %s\n", e.what());
     return 1;
   }
-  return 0;
+  return checked_exit("gait_atlas", 0);
 }

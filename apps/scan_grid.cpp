@@ -364,8 +364,8 @@ int main(int argc, char** argv) {
     install_interrupt_handler();
     setup = false;
     if (!lead) return work(*team, run, chunks);
-    return lead_scan(*team, run, *journal, output, overwrite, quiet,
-                     make_provenance("scan_grid", argc, argv));
+    return checked_exit("scan_grid", lead_scan(*team, run, *journal, output, overwrite, quiet,
+                                               make_provenance("scan_grid", argc, argv)));
   } catch (const Interrupted&) {
     std::fprintf(stderr,
                  "scan_grid: interrupted while writing %s; the partial scan %s.partial is whole: "

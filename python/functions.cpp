@@ -36,6 +36,13 @@ void check(const std::string& problem) {
   if (!problem.empty()) throw Error(problem);
 }
 
+CLocale::CLocale() : c_(newlocale(LC_ALL_MASK, "C", locale_t{})), before_(uselocale(c_)) {}
+
+CLocale::~CLocale() {
+  uselocale(before_);
+  freelocale(c_);
+}
+
 namespace {
 
 /// Where a result came from: `function` of this module, and the Python process's command line.
@@ -125,6 +132,7 @@ py::object walk(double energy, double alpha, double y0, double vy0, int steps, d
                 bool trajectory, int every) {
   const WalkSpec spec{model, parse_rules(rules), energy, alpha, {y0, vy0}, steps, dt, max_stride_time, every};
   check(validate(spec));
+  if (trajectory) check(check_trajectory_memory(spec));
   WalkResult result;
   {
     py::gil_scoped_release unlocked;
@@ -200,16 +208,15 @@ py::object fixed_points(double energy, double alpha, double dt, const std::strin
   return out;
 }
 
-/// A scan file read back as xarray reads it, after the executables' checks of it.
+/// A scan file, checked as the executables check it (a chunk of configurations at a time),
+/// opened lazily by xarray: its variables are read when used.
 py::object open_scan(const std::string& path) {
   {
     py::gil_scoped_release unlocked;
-    read_scan_file(path);
+    const ScanFileReader file(path);
+    for_each_chunk(file, [](const ScanResults&) {});
   }
-  const py::object ds = py::module_::import("xarray").attr("open_dataset")(path);
-  const py::object loaded = ds.attr("load")();
-  ds.attr("close")();
-  return loaded;
+  return py::module_::import("xarray").attr("open_dataset")(path, py::arg("engine") = "netcdf4");
 }
 
 py::object scan(const std::tuple<double, double, int>& energy, const std::tuple<double, double, int>& alpha,

@@ -8,6 +8,8 @@
 #include <pybind11/pybind11.h>
 
 #include <Eigen/Core>
+
+#include <locale.h>
 #include <optional>
 #include <string>
 #include <tuple>
@@ -21,6 +23,32 @@ namespace slipwalk::python {
 
 /// Throws Error(problem) unless it is empty: for the results of the validate functions.
 void check(const std::string& problem);
+
+/// The calling thread in the "C" locale while it lives, so that the module formats and parses
+/// numbers as the executables do (0.5, never 0,5) whatever locale the interpreter has set:
+/// Python's locale.setlocale sets the C library's, which printf and strtod follow.
+class CLocale {
+ public:
+  CLocale();
+  ~CLocale();
+  CLocale(const CLocale&) = delete;
+  CLocale& operator=(const CLocale&) = delete;
+
+ private:
+  locale_t c_;
+  locale_t before_;
+};
+
+/// `F` called in the C locale (CLocale), with F's own signature: what module.cpp binds.
+template <auto F>
+struct InCLocale;
+template <class R, class... A, R (*F)(A...)>
+struct InCLocale<F> {
+  static R call(A... a) {
+    const CLocale c;
+    return F(std::forward<A>(a)...);
+  }
+};
 
 /// `walk` (apps/walk.cpp): the Dataset of walk.h5.
 pybind11::object walk(double energy, double alpha, double y0, double vy0, int steps, double dt,

@@ -45,6 +45,7 @@ the horizontal. Bad arguments raise slipwalk.Error, a ValueError, with the execu
   const ModelParameters model;
   py::class_<ModelParameters>(m, "Model", "Fixed parameters of the model; defaults are the seed's.")
       .def(py::init([](double mass, double leg_length, double stiffness, double gravity) {
+             const CLocale c;
              const ModelParameters p{mass, leg_length, stiffness, gravity};
              check(validate(p));
              return p;
@@ -69,11 +70,12 @@ the horizontal. Bad arguments raise slipwalk.Error, a ValueError, with the execu
       });
 
   const WalkSpec walk_defaults;
-  m.def("walk", &walk, py::arg("energy"), py::arg("alpha"), py::arg("y0") = walk_defaults.start.y,
-        py::arg("vy0") = walk_defaults.start.vy, py::arg("steps") = walk_defaults.steps,
-        py::arg("dt") = walk_defaults.dt, py::arg("rules") = std::string(rules_name(walk_defaults.rules)),
-        py::arg("model") = model, py::arg("max_stride_time") = walk_defaults.max_stride_time,
-        py::arg("trajectory") = false, py::arg("every") = walk_defaults.sample_every,
+  m.def("walk", &InCLocale<&walk>::call, py::arg("energy"), py::arg("alpha"),
+        py::arg("y0") = walk_defaults.start.y, py::arg("vy0") = walk_defaults.start.vy,
+        py::arg("steps") = walk_defaults.steps, py::arg("dt") = walk_defaults.dt,
+        py::arg("rules") = std::string(rules_name(walk_defaults.rules)), py::arg("model") = model,
+        py::arg("max_stride_time") = walk_defaults.max_stride_time, py::arg("trajectory") = false,
+        py::arg("every") = walk_defaults.sample_every,
         R"(Walks one configuration from a VLO of leg 1 for `steps` touchdowns or until it fails, as
 the executable `walk` does.
 
@@ -116,11 +118,12 @@ steps_taken, strides, ...). The VLOs are those a scan records for the configurat
       });
 
   const NewtonOptions newton;
-  m.def("stride_map", &stride_map, py::arg("energy"), py::arg("alpha"), py::arg("y"), py::arg("vy") = 0.0,
-        py::arg("dt") = kDefaultMapDt, py::arg("rules") = std::string(rules_name(Rules::physical)),
-        py::arg("model") = model, py::arg("max_stride_time") = walk_defaults.max_stride_time,
-        py::arg("jacobian") = false, py::arg("parameters") = std::vector<std::string>{},
-        py::arg("jacobian_method") = py::none(), py::arg("difference_step") = py::none(),
+  m.def("stride_map", &InCLocale<&stride_map>::call, py::arg("energy"), py::arg("alpha"), py::arg("y"),
+        py::arg("vy") = 0.0, py::arg("dt") = kDefaultMapDt,
+        py::arg("rules") = std::string(rules_name(Rules::physical)), py::arg("model") = model,
+        py::arg("max_stride_time") = walk_defaults.max_stride_time, py::arg("jacobian") = false,
+        py::arg("parameters") = std::vector<std::string>{}, py::arg("jacobian_method") = py::none(),
+        py::arg("difference_step") = py::none(),
         R"(The stride map P at z = (y, vy): one stride from a VLO of height y [m] and vertical
 velocity vy [m/s] at energy [J] and touchdown angle alpha [rad] to the next VLO, by RK4 at
 dt [s] (find_fixed_points' map step by default).
@@ -135,10 +138,10 @@ Richardson-extrapolated from it and its half: the cross-check).
 Returns a Stride: status, z (P(z) as (y, vy)), step_length [m], step_time [s], jacobian,
 parameter_derivatives.)");
 
-  m.def("fixed_points", &fixed_points, py::arg("energy"), py::arg("alpha"), py::arg("dt") = kDefaultMapDt,
-        py::arg("rules") = std::string(rules_name(Rules::physical)), py::arg("model") = model,
-        py::arg("tolerance") = newton.tolerance, py::arg("jacobian_method") = py::none(),
-        py::arg("difference_step") = py::none(),
+  m.def("fixed_points", &InCLocale<&fixed_points>::call, py::arg("energy"), py::arg("alpha"),
+        py::arg("dt") = kDefaultMapDt, py::arg("rules") = std::string(rules_name(Rules::physical)),
+        py::arg("model") = model, py::arg("tolerance") = newton.tolerance,
+        py::arg("jacobian_method") = py::none(), py::arg("difference_step") = py::none(),
         py::arg("guesses") = std::vector<std::pair<double, double>>{}, py::arg("threads") = py::none(),
         py::arg("records") = false,
         R"(All the fixed points of the stride map (periodic gaits) at one energy [J] and touchdown
@@ -154,7 +157,7 @@ Returns an xarray.Dataset with the variables and attributes of fixed_points.h5 i
 of dicts with the same fields.)");
 
   const ScanSpec scan_defaults;
-  m.def("scan", &scan, py::arg("energy") = as_tuple(scan_defaults.grid.energy),
+  m.def("scan", &InCLocale<&scan>::call, py::arg("energy") = as_tuple(scan_defaults.grid.energy),
         py::arg("alpha") = as_tuple(scan_defaults.grid.alpha),
         py::arg("y0_fraction") = as_tuple(scan_defaults.grid.y0_fraction),
         py::arg("strides") = scan_defaults.strides, py::arg("dt") = scan_defaults.dt,
@@ -174,8 +177,10 @@ did. threads: OpenMP threads (None: all cores). Ctrl-C interrupts it (KeyboardIn
 
 Returns an xarray.Dataset equal in content to scan.h5 opened with xarray.open_dataset.)");
 
-  m.def("open_scan", &open_scan, py::arg("path"),
+  m.def("open_scan", &InCLocale<&open_scan>::call, py::arg("path"),
         R"(A scan file written by scan_grid (or this module), checked as find_fixed_points checks it
-(its kind, schema, configuration and variables; a problem raises slipwalk.Error), read whole
-into an xarray.Dataset.)");
+(its kind, schema, its configuration against its attributes and coordinates, every value
+within the scan's bounds; a problem raises slipwalk.Error), a chunk of configurations at a
+time, then opened lazily as an xarray.Dataset (netCDF4 engine): variables are read when used,
+so close it, or open it in a `with` block, when done.)");
 }

@@ -6,7 +6,9 @@
 #include <CLI/CLI.hpp>
 
 #include <array>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 #include <memory>
 #include <new>
@@ -151,12 +153,24 @@ inline int parse_command_line(CLI::App& app, int argc, const char* const* argv) 
   return -1;
 }
 
+/// `code`, or 1 where what the app wrote to standard output did not all arrive (a closed pipe,
+/// a full device): then one line on standard error says so. Every app's exit path goes through
+/// it, as a result that was lost is no success.
+inline int checked_exit(const std::string& program, int code) {
+  if (std::fflush(stdout) == 0 && std::ferror(stdout) == 0) return code;
+  const int error = errno;
+  print_error(program, std::string("cannot write standard output: ") +
+                           (error != 0 ? std::strerror(error) : "write error"));
+  return code == 0 ? 1 : code;
+}
+
 /// Runs an app's work, `body()` returning its exit code, and reports how it failed: an Error
-/// in one line (exit 1), an interrupt (exit 130, no output written), memory exhausted (exit 1).
+/// in one line (exit 1), an interrupt (exit 130, no output written), memory exhausted (exit 1),
+/// standard output lost (exit 1, checked_exit).
 template <class Body>
 int run_reporting(const std::string& program, Body body) {
   try {
-    return body();
+    return checked_exit(program, body());
   } catch (const Interrupted&) {
     std::fprintf(stderr, "%s: interrupted; no output written\n", program.c_str());
     return 130;

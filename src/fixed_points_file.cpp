@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <complex>
+#include <numbers>
 
 #include <slipwalk/limits.hpp>
 
@@ -77,10 +78,26 @@ FixedPointsFile read_fixed_points_file(const std::string& path) {
   const hsize_t n = file.index_dimension("fixed_point", 0);
   r.gaits.resize(n);
   h5::read_fields(file, kFixedPointFields, r.gaits, 2);
-  for (FixedPoint& g : r.gaits) {
+  for (hsize_t i = 0; i < n; ++i) {
+    FixedPoint& g = r.gaits[i];
     g.converged = true; // the file holds converged gaits only
     g.status = Status::ok;
     g.eig.ok = true;
+    // The file against itself: a converged gait's values are finite, its angle a touchdown
+    // angle, and its stability what its eigenvalues say.
+    const std::string which = path + ": fixed point " + std::to_string(i);
+    for (const double v :
+         {g.energy, g.alpha, g.z.y, g.z.vy, g.vx, g.eig.max_modulus, g.eig.values[0].real(),
+          g.eig.values[0].imag(), g.eig.values[1].real(), g.eig.values[1].imag(), g.residual}) {
+      if (!std::isfinite(v)) throw Error(which + " has a value that is not finite");
+    }
+    if (!(g.alpha > 0.0 && g.alpha <= std::numbers::pi / 2)) {
+      throw Error(which + " has alpha " + std::to_string(g.alpha) + ", outside (0, pi/2] rad");
+    }
+    if (g.stable != (g.eig.max_modulus < 1.0)) {
+      throw Error(which + " is marked " + (g.stable ? "stable" : "unstable") + " but its max_modulus is " +
+                  std::to_string(g.eig.max_modulus));
+    }
   }
 
   const hsize_t m = file.index_dimension("candidate", 0);

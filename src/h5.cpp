@@ -84,6 +84,35 @@ std::string type_name(hid_t type) {
 }
 
 /// Whether a file's `type` is exactly what this build writes for T, in either byte order.
+/// Selects values [first, first + count) of `space` in row-major order: at most 2 rank boxes.
+void select_range(hid_t space, hsize_t first, hsize_t count) {
+  const int rank = H5Sget_simple_extent_ndims(space);
+  std::vector<hsize_t> shape(rank);
+  H5Sget_simple_extent_dims(space, shape.data(), nullptr);
+  // The values after one index of dimension d: block[d].
+  std::vector<hsize_t> block(rank, 1);
+  for (int d = rank - 1; d > 0; --d) block[d - 1] = block[d] * shape[d];
+  // The range as at most 2 rank boxes: from `at`, the largest aligned blocks that fit, as many of
+  // them as reach the next boundary of the dimension above or the range's end.
+  const hsize_t end = first + count;
+  for (hsize_t at = first; at < end;) {
+    int d = 0;
+    while (d < rank - 1 && (at % block[d] != 0 || at + block[d] > end)) ++d;
+    const hsize_t above = d == 0 ? shape[0] * block[0] : block[d - 1];
+    const hsize_t boxes = std::min((end - at) / block[d], (above - at % above) / block[d]);
+    std::vector<hsize_t> start(rank), size(rank);
+    hsize_t rest = at;
+    for (int e = 0; e < rank; ++e) {
+      start[e] = rest / block[e];
+      rest %= block[e];
+      size[e] = e < d ? 1 : e == d ? boxes : shape[e];
+    }
+    const H5S_seloper_t op = at == first ? H5S_SELECT_SET : H5S_SELECT_OR;
+    check(H5Sselect_hyperslab(space, op, start.data(), nullptr, size.data(), nullptr), "select a range");
+    at += boxes * block[d];
+  }
+}
+
 template <class T>
 bool is_stored_as(hid_t type) {
   if constexpr (std::is_same_v<T, double>) {
@@ -442,32 +471,7 @@ template <class T>
 void Writer::write_range(hid_t dataset, hsize_t first, std::span<const T> values) {
   if (values.empty()) return;
   const Id file_space(check(H5Dget_space(dataset), "get a dataspace"), H5Sclose);
-  const int rank = H5Sget_simple_extent_ndims(file_space.get());
-  std::vector<hsize_t> shape(rank);
-  H5Sget_simple_extent_dims(file_space.get(), shape.data(), nullptr);
-  // The values after one index of dimension d: block[d].
-  std::vector<hsize_t> block(rank, 1);
-  for (int d = rank - 1; d > 0; --d) block[d - 1] = block[d] * shape[d];
-  // The range as at most 2 rank boxes: from `at`, the largest aligned blocks that fit, as many of
-  // them as reach the next boundary of the dimension above or the range's end.
-  const hsize_t end = first + values.size();
-  for (hsize_t at = first; at < end;) {
-    int d = 0;
-    while (d < rank - 1 && (at % block[d] != 0 || at + block[d] > end)) ++d;
-    const hsize_t above = d == 0 ? shape[0] * block[0] : block[d - 1];
-    const hsize_t count = std::min((end - at) / block[d], (above - at % above) / block[d]);
-    std::vector<hsize_t> start(rank), size(rank);
-    hsize_t rest = at;
-    for (int e = 0; e < rank; ++e) {
-      start[e] = rest / block[e];
-      rest %= block[e];
-      size[e] = e < d ? 1 : e == d ? count : shape[e];
-    }
-    const H5S_seloper_t op = at == first ? H5S_SELECT_SET : H5S_SELECT_OR;
-    check(H5Sselect_hyperslab(file_space.get(), op, start.data(), nullptr, size.data(), nullptr),
-          "select a range");
-    at += count * block[d];
-  }
+  select_range(file_space.get(), first, values.size());
   const hsize_t n = values.size();
   const Id memory_space(check(H5Screate_simple(1, &n, nullptr), "create a dataspace"), H5Sclose);
   check(H5Dwrite(dataset, native_type<T>(), memory_space.get(), file_space.get(), H5P_DEFAULT, values.data()),
@@ -604,21 +608,27 @@ hsize_t Reader::index_dimension(const std::string& name, std::int32_t first) con
 }
 
 template <class T>
-std::vector<T> Reader::read(const std::string& name, const std::vector<hsize_t>& expected) const {
+std::vector<T> Reader::read(const std::string& name, const std::vector<hsize_t>& expected,
+                            const Range& range) const {
   if (shape(name) != expected) throw Error(path_ + ": " + name + " does not have the expected shape");
   const Id ds = open_dataset(name);
   const Id type(H5Dget_type(ds.get()), H5Tclose);
   if (!is_stored_as<T>(type.get())) {
     throw Error(path_ + ": " + name + " is " + type_name(type.get()) + ", not " + stored_name<T>());
   }
-  hsize_t count = 1;
-  for (hsize_t n : expected) count *= n;
+  hsize_t total = 1;
+  for (hsize_t n : expected) total *= n;
+  const bool whole = range.first == 0 && range.count >= total;
+  if (!whole && (range.first > total || range.count > total - range.first)) {
+    throw Error("internal: a range beyond the " + std::to_string(total) + " values of " + name);
+  }
+  const hsize_t count = whole ? total : range.count;
   if (count == 0) return {};
   // Storage that cannot hold the values the shape claims: a damaged or hostile file, which
   // must not make us allocate what it does not have.
   const hsize_t stored = H5Dget_storage_size(ds.get());
-  if (count / kMaxExpansion > stored / sizeof(T)) {
-    throw Error(path_ + ": " + name + " claims " + std::to_string(count) + " values but stores only " +
+  if (total / kMaxExpansion > stored / sizeof(T)) {
+    throw Error(path_ + ": " + name + " claims " + std::to_string(total) + " values but stores only " +
                 std::to_string(stored) + " bytes (truncated or damaged file?)");
   }
   std::vector<T> values;
@@ -627,15 +637,23 @@ std::vector<T> Reader::read(const std::string& name, const std::vector<hsize_t>&
   } catch (const std::bad_alloc&) {
     throw Error(path_ + ": not enough memory for the " + std::to_string(count) + " values of " + name);
   }
-  if (H5Dread(ds.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) {
-    throw Error(path_ + ": cannot read " + name + " (truncated or damaged file?)");
+  herr_t read = 0;
+  if (whole) {
+    read = H5Dread(ds.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+  } else {
+    const Id file_space(check(H5Dget_space(ds.get()), "get the dataspace of " + name), H5Sclose);
+    select_range(file_space.get(), range.first, count);
+    const Id memory_space(check(H5Screate_simple(1, &count, nullptr), "create a dataspace"), H5Sclose);
+    read =
+        H5Dread(ds.get(), native_type<T>(), memory_space.get(), file_space.get(), H5P_DEFAULT, values.data());
   }
+  if (read < 0) throw Error(path_ + ": cannot read " + name + " (truncated or damaged file?)");
   return values;
 }
 
 std::vector<std::int8_t> Reader::read_flags(const std::string& name, const std::vector<hsize_t>& expected,
-                                            const FlagSet& flags) const {
-  std::vector<std::int8_t> values = read<std::int8_t>(name, expected);
+                                            const FlagSet& flags, const Range& range) const {
+  std::vector<std::int8_t> values = read<std::int8_t>(name, expected, range);
   const Id ds = open_dataset(name);
   const std::string where = path_ + ": " + name;
   const auto different = [&] {
@@ -661,17 +679,19 @@ std::vector<std::int8_t> Reader::read_flags(const std::string& name, const std::
   for (std::int8_t v : flags.values) known[static_cast<std::uint8_t>(v)] = true;
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!known[static_cast<std::uint8_t>(values[i])]) {
-      throw Error(where + " holds " + std::to_string(values[i]) + " at index " + std::to_string(i) +
-                  ", which is not one of its flag_values (" + flags.meanings + ")");
+      throw Error(where + " holds " + std::to_string(values[i]) + " at index " +
+                  std::to_string(range.first + i) + ", which is not one of its flag_values (" +
+                  flags.meanings + ")");
     }
   }
   return values;
 }
 
-template std::vector<double> Reader::read<double>(const std::string&, const std::vector<hsize_t>&) const;
-template std::vector<std::int8_t> Reader::read<std::int8_t>(const std::string&,
-                                                            const std::vector<hsize_t>&) const;
-template std::vector<std::int32_t> Reader::read<std::int32_t>(const std::string&,
-                                                              const std::vector<hsize_t>&) const;
+template std::vector<double> Reader::read<double>(const std::string&, const std::vector<hsize_t>&,
+                                                  const Range&) const;
+template std::vector<std::int8_t> Reader::read<std::int8_t>(const std::string&, const std::vector<hsize_t>&,
+                                                            const Range&) const;
+template std::vector<std::int32_t> Reader::read<std::int32_t>(const std::string&, const std::vector<hsize_t>&,
+                                                              const Range&) const;
 
 } // namespace slipwalk::h5

@@ -155,6 +155,12 @@ class Writer {
 };
 
 /// A file being read. Reading an absent, ill-typed or ill-shaped variable throws.
+/// Values [first, first + count) of a variable in row-major order; by default all of them.
+struct Range {
+  hsize_t first = 0;
+  hsize_t count = ~hsize_t{0};
+};
+
 class Reader {
  public:
   /// Opens `path`; throws if it does not exist, is not a regular file or is not an HDF5 file.
@@ -173,14 +179,16 @@ class Reader {
   /// by it).
   hsize_t index_dimension(const std::string& name, std::int32_t first) const;
 
-  /// The whole variable `name`, which must be stored as T and have `expected` shape.
+  /// The variable `name`, which must be stored as T and have `expected` shape: the whole of it,
+  /// or the `range` of its values in row-major order (a reader in bounded memory).
   template <class T>
-  std::vector<T> read(const std::string& name, const std::vector<hsize_t>& expected) const;
+  std::vector<T> read(const std::string& name, const std::vector<hsize_t>& expected,
+                      const Range& range = {}) const;
 
-  /// The int8 enumeration `name` of `expected` shape, whose `flag_values` and `flag_meanings`
-  /// must be `flags` and whose every value one of them.
+  /// The int8 enumeration `name` of `expected` shape (or its `range`), whose `flag_values` and
+  /// `flag_meanings` must be `flags` and whose every value one of them.
   std::vector<std::int8_t> read_flags(const std::string& name, const std::vector<hsize_t>& expected,
-                                      const FlagSet& flags) const;
+                                      const FlagSet& flags, const Range& range = {}) const;
 
   /// read_flags as the enumeration itself, `all` its values and `name` their names.
   template <class Enum, std::size_t N, class Name>

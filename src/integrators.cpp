@@ -128,16 +128,16 @@ bool run_scan(const Integrator& integrator, const ScanSpec& spec, std::int64_t b
   return run_scan(spec, begin, end, results, options, Rk4Walkers{});
 }
 
-ScanFixedPoints fixed_points_from_scan(const Integrator& integrator, const ScanSpec& spec,
-                                       const ScanResults& results, double map_dt, const NewtonOptions& newton,
-                                       const StopRequest& stop) {
+ScanFixedPoints fixed_points_from_candidates(const Integrator& integrator, const ScanSpec& spec,
+                                             const SeedCandidates& found, double map_dt,
+                                             const NewtonOptions& newton, const StopRequest& stop) {
   if (const std::string problem = validate(integrator); !problem.empty()) throw Error(problem);
 #if SLIPWALK_WITH_CVODE
   if (integrator.name == "cvode") {
-    return fixed_points_from_scan(spec, results, map_dt, newton, {}, CvodeWalkers{integrator.cvode}, stop);
+    return fixed_points_from_candidates(spec, found, map_dt, newton, CvodeWalkers{integrator.cvode}, stop);
   }
 #endif
-  return fixed_points_from_scan(spec, results, map_dt, newton, {}, Rk4Walkers{}, stop);
+  return fixed_points_from_candidates(spec, found, map_dt, newton, Rk4Walkers{}, stop);
 }
 
 std::vector<FixedPoint> fixed_points_at(const Integrator& integrator, const WalkSettings& map, double energy,

@@ -1,5 +1,6 @@
 #include <slipwalk/io/scan_compare.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -34,11 +35,11 @@ std::size_t status_row(Status s, std::int64_t n, const char* scan) {
   return static_cast<std::size_t>(row);
 }
 
-/// Takes record entries [first, last] of configuration n into `largest`.
-void compare_records(const std::vector<double>& a, const std::vector<double>& b, std::int64_t n,
-                     int per_configuration, int first, int last, LargestDifference& largest) {
+/// Takes record entries [first, last] of slot i, configuration n, into `largest`.
+void compare_records(const std::vector<double>& a, const std::vector<double>& b, std::int64_t i,
+                     std::int64_t n, int per_configuration, int first, int last, LargestDifference& largest) {
   for (int k = first; k <= last; ++k) {
-    const std::int64_t at = n * per_configuration + k;
+    const std::int64_t at = i * per_configuration + k;
     const double difference = std::fabs(b[at] - a[at]);
     if (largest.index < 0 || difference > largest.difference) {
       largest.difference = difference;
@@ -60,30 +61,50 @@ void locate(const ScanSpec& spec, LargestDifference& d) {
 
 } // namespace
 
-ScanComparison compare_scans(const ScanFile& a, const ScanFile& b) {
-  const ScanSpec& spec = a.run.spec;
-  if (const std::string what = difference_in_kind(spec, b.run.spec); !what.empty()) {
+ScanComparer::ScanComparer(const ScanSpec& a, const ScanSpec& b) : spec_(a) {
+  if (const std::string what = difference_in_kind(a, b); !what.empty()) {
     throw Error("the scans are not of the same configurations: their " + what + " differ");
   }
-  const ScanResults& ra = a.results;
-  const ScanResults& rb = b.results;
-  const int strides = spec.strides;
-  ScanComparison c;
-  c.configurations = ra.size;
-  for (std::int64_t n = 0; n < ra.size; ++n) {
-    ++c.statuses[status_row(ra.status[n], n, "A")][status_row(rb.status[n], n, "B")];
-    if (ra.status[n] != rb.status[n]) ++c.status_differs;
-    if (ra.status[n] != Status::ok || rb.status[n] != Status::ok) continue;
+}
+
+void ScanComparer::add(const ScanResults& ra, const ScanResults& rb) {
+  const int strides = spec_.strides;
+  ScanComparison& c = c_;
+  c.configurations += ra.size;
+  for (std::int64_t i = 0; i < ra.size; ++i) {
+    const std::int64_t n = ra.first + i;
+    ++c.statuses[status_row(ra.status[i], n, "A")][status_row(rb.status[i], n, "B")];
+    if (ra.status[i] != rb.status[i]) ++c.status_differs;
+    if (ra.status[i] != Status::ok || rb.status[i] != Status::ok) continue;
     ++c.both_completed;
-    if (ra.steps_survived[n] != rb.steps_survived[n]) ++c.survival_differs;
-    compare_records(ra.y_vlo, rb.y_vlo, n, strides + 1, 1, strides, c.y_vlo);
-    compare_records(ra.vy_vlo, rb.vy_vlo, n, strides + 1, 1, strides, c.vy_vlo);
-    compare_records(ra.t_vlo, rb.t_vlo, n, strides + 1, 1, strides, c.t_vlo);
-    compare_records(ra.step_length, rb.step_length, n, strides, 0, strides - 1, c.step_length);
+    if (ra.steps_survived[i] != rb.steps_survived[i]) ++c.survival_differs;
+    compare_records(ra.y_vlo, rb.y_vlo, i, n, strides + 1, 1, strides, c.y_vlo);
+    compare_records(ra.vy_vlo, rb.vy_vlo, i, n, strides + 1, 1, strides, c.vy_vlo);
+    compare_records(ra.t_vlo, rb.t_vlo, i, n, strides + 1, 1, strides, c.t_vlo);
+    compare_records(ra.step_length, rb.step_length, i, n, strides, 0, strides - 1, c.step_length);
   }
-  for (LargestDifference* d : {&c.y_vlo, &c.vy_vlo, &c.t_vlo, &c.step_length}) locate(spec, *d);
+}
+
+ScanComparison ScanComparer::result() const {
+  ScanComparison c = c_;
+  for (LargestDifference* d : {&c.y_vlo, &c.vy_vlo, &c.t_vlo, &c.step_length}) locate(spec_, *d);
   if (c.step_length.index >= 0) ++c.step_length.entry; // stride numbers count from 1
   return c;
+}
+
+ScanComparison compare_scans(const ScanFile& a, const ScanFile& b) {
+  ScanComparer c(a.run.spec, b.run.spec);
+  c.add(a.results, b.results);
+  return c.result();
+}
+
+ScanComparison compare_scans(const ScanFileReader& a, const ScanFileReader& b) {
+  ScanComparer c(a.run().spec, b.run().spec);
+  for (std::int64_t first = 0; first < a.size(); first += kScanReadChunk) {
+    const std::int64_t count = std::min(kScanReadChunk, a.size() - first);
+    c.add(a.read(first, count), b.read(first, count));
+  }
+  return c.result();
 }
 
 } // namespace slipwalk

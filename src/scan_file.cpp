@@ -1,7 +1,10 @@
 #include <slipwalk/io/scan_file.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include <slipwalk/io/config.hpp>
@@ -269,13 +272,107 @@ void write_scan_file(const std::string& path, const ScanRun& run, const ScanResu
   write_dataset(path, scan_dataset(run, r, provenance));
 }
 
-ScanFile read_scan_file(const std::string& path) {
+namespace {
+
+/// The root attributes that say how and when a scan was run, not what it is: not compared with
+/// its configuration.
+std::vector<std::string> run_attributes() {
+  std::vector<std::string> names{"index_begin", "index_end",    "threads",
+                                 "processes",   "wall_seconds", "configuration"};
+  for (const Attribute& a : header_attributes("scan", kScanSchemaVersion, "", Provenance{})) {
+    names.push_back(a.name);
+  }
+  return names;
+}
+
+std::string shown(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return text;
+}
+
+/// Throws unless the root attribute `a` of `file` holds the value its configuration gives.
+void check_attribute(const h5::Reader& file, const Attribute& a) {
+  const std::string where = file.path() + ": ";
+  if (!file.has_attribute(a.name)) throw Error(where + "has no attribute " + a.name);
+  const std::string said =
+      where + "its configuration attribute disagrees with its attribute " + a.name + " (";
+  if (const auto* text = std::get_if<std::string>(&a.value)) {
+    const std::string stored = file.string_attribute(a.name);
+    if (stored != *text) throw Error(said + excerpt(stored, 60) + " in the file, " + *text + " configured)");
+  } else if (const auto* number = std::get_if<double>(&a.value)) {
+    const double stored = file.double_attribute(a.name);
+    if (!(stored == *number))
+      throw Error(said + shown(stored) + " in the file, " + shown(*number) + " configured)");
+  } else if (const auto* integer = std::get_if<std::int64_t>(&a.value)) {
+    const std::int64_t stored = file.int_attribute(a.name);
+    if (stored != *integer) {
+      throw Error(said + std::to_string(stored) + " in the file, " + std::to_string(*integer) +
+                  " configured)");
+    }
+  }
+}
+
+/// Throws unless the coordinate or variable `v` of the file holds what its configuration gives:
+/// the same shape, and values finite, monotonic along a dimension, and equal to the layout's.
+void check_coordinate(const h5::Reader& file, const Dataset& layout, const Variable& v, bool dimension) {
+  const std::string where = file.path() + ": " + (dimension ? "coordinate " : "variable ") + v.name;
+  std::vector<hsize_t> shape;
+  for (const std::string& d : v.dims) shape.push_back(layout.dimension_size(d));
+  if (!file.has(v.name)) throw Error(file.path() + ": has no variable " + v.name);
+  if (file.shape(v.name) != shape) {
+    throw Error(where + " does not have the shape its configuration attribute gives it");
+  }
+  if (const auto* indices = std::get_if<std::vector<std::int32_t>>(&v.values)) {
+    const std::int32_t first = indices->empty() ? 0 : indices->front();
+    file.index_dimension(v.name, first);
+    return;
+  }
+  const std::vector<double>& expected = std::get<std::vector<double>>(v.values);
+  const std::vector<double> stored = file.read<double>(v.name, shape);
+  for (std::size_t i = 0; i < stored.size(); ++i) {
+    if (!std::isfinite(stored[i])) throw Error(where + " is not finite at index " + std::to_string(i));
+  }
+  if (dimension) {
+    for (std::size_t i = 2; i < stored.size(); ++i) {
+      if ((stored[i] - stored[i - 1] > 0.0) != (stored[1] - stored[0] > 0.0) || stored[i] == stored[i - 1]) {
+        throw Error(where + " is not monotonic at index " + std::to_string(i));
+      }
+    }
+  }
+  for (std::size_t i = 0; i < stored.size(); ++i) {
+    if (stored[i] != expected[i]) {
+      throw Error(file.path() + ": its configuration attribute disagrees with " +
+                  (dimension ? "coordinate " : "variable ") + v.name + " at index " + std::to_string(i) +
+                  " (" + shown(stored[i]) + " in the file, " + shown(expected[i]) + " configured)");
+    }
+  }
+}
+
+/// Throws unless the attributes of the run (not of the configuration) are possible.
+void check_run(const std::string& path, const ScanRun& run, std::int64_t size) {
+  const auto refuse = [&](const std::string& what) { throw Error(path + ": " + what); };
+  if (run.begin < 0 || run.end < run.begin || run.end > size) {
+    refuse("index_begin " + std::to_string(run.begin) + " and index_end " + std::to_string(run.end) +
+           " are not a range of its " + std::to_string(size) + " configurations");
+  }
+  if (run.threads < 1) refuse("threads " + std::to_string(run.threads) + " is not at least 1");
+  if (run.processes < 1) refuse("processes " + std::to_string(run.processes) + " is not at least 1");
+  if (!(run.wall_seconds >= 0.0) || !std::isfinite(run.wall_seconds)) {
+    refuse("wall_seconds " + shown(run.wall_seconds) + " is not a finite time");
+  }
+}
+
+} // namespace
+
+ScanFileReader::ScanFileReader(const std::string& path) {
   if (is_scan_journal(path)) {
     throw Error(path +
                 ": a partial scan (an unfinished scan_grid's journal), not a scan file; finish it with "
                 "scan_grid --resume");
   }
-  const h5::Reader file(path);
+  file_ = std::make_unique<const h5::Reader>(path);
+  const h5::Reader& file = *file_;
   if (!file.has_attribute("slipwalk_file") || file.string_attribute("slipwalk_file") != "scan") {
     throw Error(path + ": not a slipwalk scan file (no slipwalk_file = \"scan\" attribute)");
   }
@@ -284,42 +381,102 @@ ScanFile read_scan_file(const std::string& path) {
     throw Error(path + ": scan schema version " + std::to_string(schema) +
                 " is not known to this build (it reads " + std::to_string(kScanSchemaVersion) + ")");
   }
-  const std::string configuration = file.string_attribute("configuration");
-  ScanRun run;
-  run.spec = parse_scan_config(configuration, path + " (configuration attribute)");
-  if (const std::string problem = validate(run.spec); !problem.empty()) {
+  configuration_ = file.string_attribute("configuration");
+  run_.spec = parse_scan_config(configuration_, path + " (configuration attribute)");
+  if (const std::string problem = validate(run_.spec); !problem.empty()) {
     throw Error(path + ": its configuration is invalid: " + problem);
   }
-  run.integrator = read_integrator(file);
-  run.begin = file.int_attribute("index_begin");
-  run.end = file.int_attribute("index_end");
-  run.threads = static_cast<int>(file.int_attribute("threads"));
+  run_.integrator = read_integrator(file);
+  run_.begin = file.int_attribute("index_begin");
+  run_.end = file.int_attribute("index_end");
+  const auto count = [&](const char* name) {
+    const std::int64_t v = file.int_attribute(name);
+    return static_cast<int>(std::clamp<std::int64_t>(v, -1, std::numeric_limits<int>::max()));
+  };
+  run_.threads = count("threads");
   // Files from before MPI have no `processes`: one.
-  run.processes = file.has_attribute("processes") ? static_cast<int>(file.int_attribute("processes")) : 1;
-  run.wall_seconds = file.double_attribute("wall_seconds");
+  run_.processes = file.has_attribute("processes") ? count("processes") : 1;
+  run_.wall_seconds = file.double_attribute("wall_seconds");
+  check_run(path, run_, size());
 
-  const std::vector<hsize_t> grid = grid_shape(run.spec.grid);
-  ScanResults r(run.spec);
+  // The file against itself: what the writer derives from the configuration, derived again.
+  const Dataset layout = scan_layout(run_, Provenance{});
+  const std::vector<std::string> skipped = run_attributes();
+  for (const Attribute& a : layout.attributes) {
+    if (std::find(skipped.begin(), skipped.end(), a.name) == skipped.end()) check_attribute(file, a);
+  }
+  for (const Variable& v : layout.dimensions) check_coordinate(file, layout, v, true);
+  for (const Variable& v : layout.variables) check_coordinate(file, layout, v, false);
+  for (const ResultField& f : kResultFields) {
+    std::vector<hsize_t> shape = grid_shape(run_.spec.grid);
+    if (f.per != ResultField::Per::configuration) shape.push_back(hsize_t(f.width(run_.spec.strides)));
+    if (file.shape(f.name) != shape) throw Error(path + ": " + f.name + " does not have the expected shape");
+  }
+}
+
+ScanFileReader::~ScanFileReader() = default;
+
+const std::string& ScanFileReader::path() const { return file_->path(); }
+
+ScanResults ScanFileReader::read(std::int64_t first, std::int64_t count) const {
+  const ScanSpec& spec = run_.spec;
+  const std::vector<hsize_t> grid = grid_shape(spec.grid);
+  ScanResults r(spec, first, count);
   for (const ResultField& f : kResultFields) {
     std::vector<hsize_t> shape = grid;
-    if (f.per != ResultField::Per::configuration) shape.push_back(hsize_t(f.width(run.spec.strides)));
+    if (f.per != ResultField::Per::configuration) shape.push_back(hsize_t(f.width(spec.strides)));
+    const hsize_t width = hsize_t(f.width(spec.strides));
+    const h5::Range range{hsize_t(first) * width, hsize_t(count) * width};
     void* data = f.data(r);
     const auto copy = [&](const auto& values) {
       std::copy(values.begin(), values.end(), static_cast<std::decay_t<decltype(values[0])>*>(data));
     };
     switch (f.type) {
-    case FieldType::float64: copy(file.read<double>(f.name, shape)); break;
-    case FieldType::int32: copy(file.read<std::int32_t>(f.name, shape)); break;
+    case FieldType::float64: copy(file_->read<double>(f.name, shape, range)); break;
+    case FieldType::int32: copy(file_->read<std::int32_t>(f.name, shape, range)); break;
     case FieldType::int8:
       if (f.status) {
-        copy(file.read_flags(f.name, shape, flag_set(kFileStatuses, status_name)));
+        copy(file_->read_flags(f.name, shape, flag_set(kFileStatuses, status_name), range));
       } else {
-        copy(file.read<std::int8_t>(f.name, shape));
+        copy(file_->read<std::int8_t>(f.name, shape, range));
       }
       break;
     }
   }
-  return {run, std::move(r), configuration};
+  const int strides = spec.strides;
+  for (std::int64_t n = 0; n < count; ++n) {
+    const auto refuse = [&](const std::string& what) {
+      throw Error(path() + ": configuration " + std::to_string(first + n) + " " + what);
+    };
+    const int done = r.strides_completed[n];
+    if (done < 0 || done > strides) {
+      refuse("has strides " + std::to_string(done) + ", outside 0 to the scan's " + std::to_string(strides));
+    }
+    if (r.status[n] == Status::ok && done != strides) {
+      refuse("has status ok but strides " + std::to_string(done) + " of " + std::to_string(strides));
+    }
+    const int survived = r.steps_survived[n];
+    if (survived < -1 || survived > spec.survival_steps) {
+      refuse("has steps_survived " + std::to_string(survived) + ", outside -1 to the survival test's " +
+             std::to_string(spec.survival_steps));
+    }
+    if (r.integration_steps[n] < 0) {
+      refuse("has integration_steps " + std::to_string(r.integration_steps[n]) + ", below 0");
+    }
+    if (r.status[n] != Status::ok) continue;
+    for (int k = 0; k <= strides; ++k) {
+      const std::int64_t at = n * (strides + 1) + k;
+      if (!std::isfinite(r.y_vlo[at]) || !std::isfinite(r.vy_vlo[at]) || !std::isfinite(r.t_vlo[at])) {
+        refuse("completed its strides but its VLO " + std::to_string(k) + " is not finite");
+      }
+    }
+  }
+  return r;
+}
+
+ScanFile read_scan_file(const std::string& path) {
+  const ScanFileReader file(path);
+  return {file.run(), file.read(0, file.size()), file.configuration()};
 }
 
 } // namespace slipwalk

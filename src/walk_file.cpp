@@ -1,5 +1,6 @@
 #include <slipwalk/io/walk_file.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -95,6 +96,21 @@ WalkFile read_walk_file(const std::string& path) {
   r.events.resize(events);
   h5::read_fields(file, kTrajectoryFields, r.samples, 2);
   h5::read_fields(file, kEventFields, r.events, 2);
+  // The file against itself: times finite and in order, within the walk's end.
+  const auto in_order = [&](const char* name, hsize_t count, auto time) {
+    double before = 0.0;
+    for (hsize_t i = 0; i < count; ++i) {
+      const double t = time(i);
+      if (!std::isfinite(t) || t < before || t > r.end_time) {
+        throw Error(path + ": " + name + " at index " + std::to_string(i) +
+                    " is not a time in order within the walk's end, t_end");
+      }
+      before = t;
+    }
+  };
+  if (!std::isfinite(r.end_time) || r.end_time < 0.0) throw Error(path + ": t_end is not a time");
+  in_order("t", samples, [&](hsize_t i) { return r.samples[i].t; });
+  in_order("event_time", events, [&](hsize_t i) { return r.events[i].event.t; });
   for (hsize_t i = 0; i < events; ++i) {
     const TrajectoryEvent& e = r.events[i];
     if (e.leg != 1 && e.leg != 2) throw Error(path + ": event_leg holds " + std::to_string(e.leg));

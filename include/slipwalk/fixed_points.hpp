@@ -302,22 +302,36 @@ struct ScanFixedPoints {
   std::vector<FixedPoint> gaits;        ///< distinct fixed points
 };
 
-/// Applies the seed's criterion to a scan and refines each candidate from (y0, 0) with the
-/// map of `map` (its dt; model, rules and angle are the scan's).
-template <class Walkers = Rk4Walkers>
-ScanFixedPoints fixed_points_from_scan(const ScanSpec& spec, const ScanResults& r, double map_dt,
-                                       const NewtonOptions& newton = {}, const SeedCriterion& c = {},
-                                       const Walkers& walkers = {}, const StopRequest& stop = {}) {
-  ScanFixedPoints out;
-  for (std::int64_t n = 0; n < r.size; ++n) {
-    if (meets_seed_criterion(r, n, c)) out.candidates.push_back(n);
+/// The configurations of a scan that meet the seed's criterion, gathered a range of
+/// configurations at a time (a scan read chunk by chunk): their flat indices and start heights.
+struct SeedCandidates {
+  std::vector<std::int64_t> index;
+  std::vector<double> y0; ///< [m]
+
+  /// Adds those of `r` (configurations r.first, r.first + 1, ...).
+  void add(const ScanResults& r, const SeedCriterion& c = {}) {
+    for (std::int64_t n = 0; n < r.size; ++n) {
+      if (!meets_seed_criterion(r, n, c)) continue;
+      index.push_back(r.first + n);
+      y0.push_back(r.y_vlo[n * (r.strides + 1)]);
+    }
   }
+};
+
+/// Refines each candidate from (y0, 0) with the map of `map_dt` (model, rules and angle are
+/// the scan's), and merges them into distinct gaits.
+template <class Walkers = Rk4Walkers>
+ScanFixedPoints fixed_points_from_candidates(const ScanSpec& spec, const SeedCandidates& found, double map_dt,
+                                             const NewtonOptions& newton = {}, const Walkers& walkers = {},
+                                             const StopRequest& stop = {}) {
+  ScanFixedPoints out;
+  out.candidates = found.index;
   std::vector<VloState> starts;
   std::vector<double> energies;
   std::vector<double> alphas;
-  for (std::int64_t n : out.candidates) {
-    const GridIndex g = spec.grid.unflat(n);
-    starts.push_back({r.y_vlo[n * (r.strides + 1)], 0.0});
+  for (std::size_t i = 0; i < found.index.size(); ++i) {
+    const GridIndex g = spec.grid.unflat(found.index[i]);
+    starts.push_back({found.y0[i], 0.0});
     energies.push_back(spec.grid.energy.value(g.energy));
     alphas.push_back(spec.grid.alpha.value(g.alpha));
   }
@@ -326,6 +340,17 @@ ScanFixedPoints fixed_points_from_scan(const ScanSpec& spec, const ScanResults& 
   };
   out.candidate_gait = refine_and_merge(starts, energies, settings_of, newton, walkers, out.gaits, stop);
   return out;
+}
+
+/// Applies the seed's criterion to a scan's results in memory and refines each candidate
+/// (fixed_points_from_candidates).
+template <class Walkers = Rk4Walkers>
+ScanFixedPoints fixed_points_from_scan(const ScanSpec& spec, const ScanResults& r, double map_dt,
+                                       const NewtonOptions& newton = {}, const SeedCriterion& c = {},
+                                       const Walkers& walkers = {}, const StopRequest& stop = {}) {
+  SeedCandidates found;
+  found.add(r, c);
+  return fixed_points_from_candidates(spec, found, map_dt, newton, walkers, stop);
 }
 
 /// Where point mode starts Newton at one (E, alpha).

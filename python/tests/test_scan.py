@@ -5,6 +5,7 @@ import subprocess
 import sys
 import time
 
+import h5py
 import numpy as np
 import pytest
 import xarray as xr
@@ -112,3 +113,48 @@ def test_ctrl_c_interrupts_a_scan():
     assert time.monotonic() - sent < 1.0
     assert child.returncode != 0 and "KeyboardInterrupt" in err and "interrupted after" in out
     assert "finished" not in out
+
+
+def test_open_scan_is_lazy(tmp_path):
+    path = tmp_path / "scan.h5"
+    run_app(SCAN_GRID, *GRID_FLAGS, "-q", "-o", path)
+    with slipwalk.open_scan(str(path)) as ds:
+        # Not loaded: each variable is read from the file when it is used.
+        assert not ds["y_vlo"].variable._in_memory
+        assert int((ds["status"] == 0).sum()) == int((open_file(path)["status"] == 0).sum())
+
+
+def edited_copy(source, target, edit):
+    target.write_bytes(source.read_bytes())
+    with h5py.File(target, "r+") as f:
+        edit(f)
+    return target
+
+
+def test_open_scan_refuses_a_file_that_disagrees_with_itself(tmp_path):
+    path = tmp_path / "scan.h5"
+    run_app(SCAN_GRID, *GRID_FLAGS, "-q", "-o", path)
+
+    def moved_configuration(f):
+        text = f.attrs["configuration"]
+        text = text.decode() if isinstance(text, bytes) else text
+        f.attrs["configuration"] = np.bytes_(text.replace("[energy] # [J]\nmin = 810.0", "[energy] # [J]\nmin = 815.0"))
+
+    def survival_beyond_the_test(f):
+        survived = f["steps_survived"][()]
+        survived.flat[3] = 127
+        f["steps_survived"][()] = survived
+
+    def nan_coordinate(f):
+        alpha = f["alpha"][()]
+        alpha[1] = np.nan
+        f["alpha"][()] = alpha
+
+    for name, edit, says in (("moved.h5", moved_configuration, "disagrees with coordinate energy at index 0"),
+                             ("survival.h5", survival_beyond_the_test, "configuration 3 has steps_survived 127"),
+                             ("nan.h5", nan_coordinate, "coordinate alpha is not finite at index 1")):
+        edited = edited_copy(path, tmp_path / name, edit)
+        with pytest.raises(slipwalk.Error) as raised:
+            slipwalk.open_scan(str(edited))
+        assert says in str(raised.value)
+        assert str(raised.value) == app_error(FIND_FIXED_POINTS, edited)

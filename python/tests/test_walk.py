@@ -55,3 +55,15 @@ def test_bad_input_raises_the_executables_message(python, app):
         slipwalk.walk(**python)
     assert isinstance(raised.value, slipwalk.Error)
     assert str(raised.value) == app_error(WALK, *app)
+
+
+def test_a_trajectory_too_large_is_refused_up_front(tmp_path):
+    # 10000 steps of up to 5 s at dt 1e-6 s: gigabytes of samples, refused before the walk.
+    with pytest.raises(slipwalk.Error) as raised:
+        slipwalk.walk(839, 1.068, y0=0.995, steps=10000, dt=1e-6, trajectory=True)
+    assert str(raised.value) == app_error(WALK, "--energy", 839, "--alpha", 1.068, "--y0", 0.995, "--steps", 10000,
+                                          "--dt", 1e-6, "-o", tmp_path / "walk.h5")
+    assert "more than the 512 MiB a walk may keep" in str(raised.value)
+    assert not (tmp_path / "walk.h5").exists()
+    # Without the trajectory the same walk keeps only its events, and goes ahead.
+    assert slipwalk.walk(839, 1.068, y0=0.995, steps=3, dt=1e-5).sizes["sample"] == 0

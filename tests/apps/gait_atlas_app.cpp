@@ -3,6 +3,7 @@
 // file touched.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <string>
 #include <utility>
 
@@ -116,4 +117,33 @@ TEST_CASE("gait_atlas refuses bad input in one line and touches no file", "[app]
     CHECK(r.err.find("exists; pass --overwrite") != std::string::npos);
     CHECK(read_text(sentinel) == "precious");
   }
+}
+
+TEST_CASE("gait_atlas refuses an output that is its experiment file, by any name",
+          "[app][gait_atlas][bad-input][output]") {
+  const ScratchDir dir;
+  const std::string config = (dir / "self.toml").string();
+  const std::string text = "# the experiment\n";
+  write_text(config, text);
+  std::filesystem::create_symlink(config, dir / "link.toml");
+  std::filesystem::create_hard_link(config, dir / "hard.toml");
+  for (const std::string& output : {config, (dir / "link.toml").string(), (dir / "hard.toml").string()}) {
+    const Run r =
+        run(kGaitAtlas + " --config " + config + " --energy 839 --alpha 1.15 -q --overwrite -o " + output);
+    INFO("-o " << output << " -> exit " << r.exit_code << ", stderr: " << r.err);
+    CHECK(r.exit_code == 1);
+    CHECK(lines(r.err) == 1);
+    CHECK(r.err ==
+          "gait_atlas: error: output " + output + " is the input " + config + "; choose another output\n");
+    CHECK(read_text(config) == text);
+  }
+  const Run r = run(kGaitAtlas + " --energy 839 --alpha 1.15 -q --overwrite -o /dev/null");
+  CHECK(r.exit_code == 1);
+  CHECK(r.err == "gait_atlas: error: output /dev/null is not a regular file\n");
+}
+
+TEST_CASE("gait_atlas with its standard output lost exits 1 in one line", "[app][gait_atlas][write-error]") {
+  const Run r = run("(" + kGaitAtlas + " --energy 839 --alpha 1.15 -q --json >/dev/full)");
+  CHECK(r.exit_code == 1);
+  CHECK(r.err == "gait_atlas: error: cannot write standard output: No space left on device\n");
 }

@@ -316,3 +316,66 @@ TEST_CASE("An interrupt during a file's write stops the write", "[app][signal]")
   fs::remove(dir / "err");
   CHECK(fs::is_empty(dir.path()));
 }
+
+TEST_CASE("Standard output lost (a full device) ends in one line and exit 1", "[app][write-error]") {
+  const ScratchDir dir;
+  const std::string scan = (dir / "scan.h5").string();
+  REQUIRE(run(kScanGrid + kTiny + " -o " + scan).exit_code == 0);
+  std::vector<std::pair<std::string, std::string>> apps{
+      {kFind + " --energy 839 --alpha 1.068 --json", "find_fixed_points"},
+      {kFind + " " + scan + " -o " + (dir / "fixed_points.h5").string(), "find_fixed_points"},
+      {kWalk + kStable + " --steps 3", "walk"},
+      {kScanGrid + kTiny + " --overwrite -o " + (dir / "again.h5").string(), "scan_grid"},
+      {kCompareScans + " " + scan + " " + scan, "compare_scans"},
+  };
+#ifdef SLIPWALK_STEP_SIZE_STUDY
+  apps.emplace_back(std::string(SLIPWALK_STEP_SIZE_STUDY) + " --strides 1", "step_size_study");
+#endif
+  for (const auto& [command, program] : apps) {
+    const Run r = run("(" + command + " >/dev/full)");
+    INFO(command << " -> exit " << r.exit_code << ", stderr: " << r.err);
+    CHECK(r.exit_code == 1);
+    CHECK(r.err == program + ": error: cannot write standard output: No space left on device\n");
+  }
+}
+
+TEST_CASE("A scan file that disagrees with itself is refused by find_fixed_points and compare_scans",
+          "[app][bad-input][files]") {
+  const ScratchDir dir;
+  const std::string scan = (dir / "scan.h5").string();
+  const std::string edited = (dir / "edited.h5").string();
+  REQUIRE(run(kScanGrid + kTiny + " -o " + scan).exit_code == 0);
+  const auto edit = [&](auto change) {
+    write_text(edited, read_text(scan));
+    const hid_t file = H5Fopen(edited.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    REQUIRE(file >= 0);
+    change(file);
+    H5Fclose(file);
+  };
+  // The configuration moved to another energy range: gaits would be reported at its energies.
+  edit([&](hid_t file) {
+    std::string configuration = slipwalk::h5::Reader(scan).string_attribute("configuration");
+    const std::size_t at = configuration.find("min = 810");
+    REQUIRE(at != std::string::npos);
+    configuration.replace(at, 9, "min = 830");
+    slipwalk::h5::write_attribute(file, "configuration", configuration);
+  });
+  const std::string says = edited +
+                           ": its configuration attribute disagrees with coordinate energy at index 0 "
+                           "(810 in the file, 830 configured)";
+  const std::string found = " -o " + (dir / "fixed_points.h5").string();
+  check_refused(kFind + " " + edited + found, "find_fixed_points", says);
+  check_refused(kCompareScans + " " + scan + " " + edited, "compare_scans", says);
+  // A survival count beyond the survival test's steps.
+  edit([&](hid_t file) {
+    const hid_t ds = H5Dopen2(file, "steps_survived", H5P_DEFAULT);
+    std::vector<std::int8_t> values(36, -1);
+    values[20] = 127;
+    H5Dwrite(ds, H5T_NATIVE_INT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+    H5Dclose(ds);
+  });
+  check_refused(kCompareScans + " " + scan + " " + edited, "compare_scans",
+                edited + ": configuration 20 has steps_survived 127, outside -1 to the survival test's 10");
+  check_refused(kFind + " " + edited + found, "find_fixed_points", "configuration 20 has steps_survived 127");
+  CHECK(!fs::exists(dir / "fixed_points.h5"));
+}

@@ -3,8 +3,10 @@
 // padded another way, attributes that are arrays, data kept elsewhere, sizes the file cannot hold.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -413,4 +415,105 @@ TEST_CASE("The fixed-point reader refuses a candidate's gait that is not in the 
   }
   CHECK_THROWS_WITH(read_fixed_points_file(path),
                     Catch::Contains("candidate_fixed_point holds 0, not a fixed point"));
+}
+
+TEST_CASE("The scan reader checks a file against itself", "[files][scan][bad-input]") {
+  const ScratchDir dir;
+  const std::string path = (dir / "scan.h5").string();
+  const ScanFile good = small_scan_file(path);
+  const ScanSpec& spec = good.run.spec;
+  const std::size_t size = static_cast<std::size_t>(spec.grid.size());
+  const auto edited = [&](auto edit) {
+    small_scan_file(path);
+    {
+      Edit e(path);
+      edit(e);
+    }
+    return error_reading(path);
+  };
+  REQUIRE(error_reading(path).empty());
+  // A configuration edited to another grid would have its gaits reported at the wrong energies.
+  ScanSpec moved = spec;
+  moved.grid.energy = {850.0, 870.0, 2};
+  CHECK(edited([&](Edit& e) { h5::write_attribute(e.file(), "configuration", to_toml(moved)); }) ==
+        path +
+            ": its configuration attribute disagrees with coordinate energy at index 0 (820 in the file, 850 "
+            "configured)");
+  ScanSpec heavier = spec;
+  heavier.model.mass = 81.0;
+  CHECK(
+      edited([&](Edit& e) { h5::write_attribute(e.file(), "configuration", to_toml(heavier)); }) ==
+      path +
+          ": its configuration attribute disagrees with its attribute mass (80 in the file, 81 configured)");
+  CHECK_THAT(edited([&](Edit& e) { h5::write_attribute(e.file(), "rules", std::string("seed")); }),
+             Catch::Contains("disagrees with its attribute rules (seed in the file, physical configured)"));
+  CHECK_THAT(edited([&](Edit& e) { h5::write_attribute(e.file(), "dt", 0.002); }),
+             Catch::Contains("disagrees with its attribute dt (0.002 in the file, 0.001 configured)"));
+  CHECK_THAT(edited([&](Edit& e) { h5::write_attribute(e.file(), "survival_steps", std::int64_t{127}); }),
+             Catch::Contains("disagrees with its attribute survival_steps (127 in the file, 3 configured)"));
+  // Coordinates: finite, monotonic, and the configuration's.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  CHECK(edited([&](Edit& e) {
+          e.overwrite("energy", std::vector<double>{820.0, nan});
+        }) == path + ": coordinate energy is not finite at index 1");
+  CHECK(edited([&](Edit& e) {
+          e.overwrite("alpha", std::vector<double>{1.0, 1.2, 1.1});
+        }) == path + ": coordinate alpha is not monotonic at index 2");
+  CHECK_THAT(
+      edited([&](Edit& e) {
+        e.overwrite("alpha", std::vector<double>{1.0, 1.2, 1.3});
+      }),
+      Catch::Contains("disagrees with coordinate alpha at index 1 (1.2 in the file, 1.1000000000000001 "
+                      "configured)"));
+  CHECK_THAT(edited([&](Edit& e) { e.overwrite("y0", std::vector<double>(12, 0.9)); }),
+             Catch::Contains("its configuration attribute disagrees with variable y0 at index 0"));
+  CHECK_THAT(edited([&](Edit& e) { h5::write_attribute(e.file(), "index_end", std::int64_t{25}); }),
+             Catch::Contains("index_begin 0 and index_end 25 are not a range of its 24 configurations"));
+  // Values within the scan's own bounds.
+  const auto with = [&](std::size_t at, std::int8_t value) {
+    std::vector<std::int8_t> v(size, 0);
+    v[at] = value;
+    return v;
+  };
+  CHECK(edited([&](Edit& e) { e.overwrite("steps_survived", with(7, 127)); }) ==
+        path + ": configuration 7 has steps_survived 127, outside -1 to the survival test's 3");
+  CHECK(edited([&](Edit& e) { e.overwrite("steps_survived", with(7, -2)); }) ==
+        path + ": configuration 7 has steps_survived -2, outside -1 to the survival test's 3");
+  std::vector<std::int8_t> strides = good.results.strides_completed;
+  strides[9] = 3;
+  CHECK(edited([&](Edit& e) { e.overwrite("strides", strides); }) ==
+        path + ": configuration 9 has strides 3, outside 0 to the scan's 2");
+  // A configuration that completed its strides (status ok) marked as having done one.
+  const auto ok = std::find(good.results.status.begin(), good.results.status.end(), Status::ok);
+  REQUIRE(ok != good.results.status.end());
+  const auto first_ok = static_cast<std::size_t>(ok - good.results.status.begin());
+  strides = good.results.strides_completed;
+  strides[first_ok] = 1;
+  CHECK(edited([&](Edit& e) { e.overwrite("strides", strides); }) ==
+        path + ": configuration " + std::to_string(first_ok) + " has status ok but strides 1 of 2");
+}
+
+TEST_CASE("The scan reader reads any range of configurations as the whole file holds them", "[files][scan]") {
+  const ScratchDir dir;
+  const std::string path = (dir / "scan.h5").string();
+  const ScanFile whole = small_scan_file(path);
+  const ScanFileReader reader(path);
+  // Ranges that start and end inside rows of the grid's dimensions, and the whole.
+  for (const auto& [first, count] :
+       std::vector<std::pair<std::int64_t, std::int64_t>>{{0, 24}, {5, 13}, {11, 1}, {23, 1}}) {
+    const ScanResults part = reader.read(first, count);
+    CHECK(part.first == first);
+    CHECK(part.size == count);
+    const int s = whole.results.strides;
+    for (std::int64_t n = 0; n < count; ++n) {
+      const std::int64_t at = first + n;
+      CHECK(part.status[n] == whole.results.status[at]);
+      CHECK(part.steps_survived[n] == whole.results.steps_survived[at]);
+      CHECK(part.integration_steps[n] == whole.results.integration_steps[at]);
+      for (int k = 0; k <= s; ++k)
+        CHECK(same(part.y_vlo[n * (s + 1) + k], whole.results.y_vlo[at * (s + 1) + k]));
+      for (int k = 0; k < s; ++k)
+        CHECK(same(part.step_length[n * s + k], whole.results.step_length[at * s + k]));
+    }
+  }
 }

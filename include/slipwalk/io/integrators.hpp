@@ -64,10 +64,11 @@ std::string describe(const NewtonOptions& newton);
 bool run_scan(const Integrator& integrator, const ScanSpec& spec, std::int64_t begin, std::int64_t end,
               ScanResults& results, const ScanOptions& options);
 
-/// fixed_points_from_scan (fixed_points.hpp) with the walkers of `integrator`; RK4 at `map_dt`.
-ScanFixedPoints fixed_points_from_scan(const Integrator& integrator, const ScanSpec& spec,
-                                       const ScanResults& results, double map_dt, const NewtonOptions& newton,
-                                       const StopRequest& stop = {});
+/// fixed_points_from_candidates (fixed_points.hpp) with the walkers of `integrator`; RK4 at
+/// `map_dt`.
+ScanFixedPoints fixed_points_from_candidates(const Integrator& integrator, const ScanSpec& spec,
+                                             const SeedCandidates& found, double map_dt,
+                                             const NewtonOptions& newton, const StopRequest& stop = {});
 
 /// fixed_points_at (fixed_points.hpp) with the walkers of `integrator`; RK4 at `map.dt`.
 std::vector<FixedPoint> fixed_points_at(const Integrator& integrator, const WalkSettings& map, double energy,

@@ -39,8 +39,27 @@ struct ScanComparison {
   LargestDifference t_vlo;           ///< [s]
 };
 
-/// Compares scan B against scan A. Throws Error unless both have the same grid, model and
-/// number of strides (their rules, integrators and steps may differ).
+/// A comparison of scan B against scan A made a range of configurations at a time, so that
+/// neither scan need be in memory whole.
+class ScanComparer {
+ public:
+  /// Throws Error unless both have the same grid, model and number of strides (their rules,
+  /// integrators and steps may differ).
+  ScanComparer(const ScanSpec& a, const ScanSpec& b);
+  /// Takes in the same configurations of both (a.first == b.first, a.size == b.size).
+  void add(const ScanResults& a, const ScanResults& b);
+  /// The comparison of what add() took in.
+  ScanComparison result() const;
+
+ private:
+  ScanSpec spec_;
+  ScanComparison c_;
+};
+
+/// Compares scan B against scan A, both in memory (ScanComparer).
 ScanComparison compare_scans(const ScanFile& a, const ScanFile& b);
+
+/// Compares scan file B against scan file A, a chunk of configurations at a time (ScanComparer).
+ScanComparison compare_scans(const ScanFileReader& a, const ScanFileReader& b);
 
 } // namespace slipwalk

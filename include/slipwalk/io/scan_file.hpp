@@ -2,6 +2,7 @@
 /// \file
 /// The scan file (`scan.h5`): grid, per-configuration results and provenance in one HDF5 file
 /// that h5py and xarray (netCDF-4) read with named dimensions. See README.md for its layout.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -100,8 +101,56 @@ struct ScanFile {
   std::string configuration; ///< the TOML text of the scan
 };
 
-/// Reads a scan file written by scan_grid; throws Error naming the problem if `path` is not one
-/// (missing, not HDF5, truncated, a schema this build does not know, missing variables).
+namespace h5 {
+class Reader;
+}
+
+/// A scan file open for reading, checked against itself, and read a range of configurations at
+/// a time, so that a reader's memory need not grow with the grid (a scan is streamed to its
+/// file for the same reason).
+class ScanFileReader {
+ public:
+  /// Opens `path` and checks it; throws Error naming the first problem: not a scan file
+  /// (missing, not HDF5, a partial scan's journal, a schema this build does not know), its
+  /// `configuration` attribute invalid or disagreeing with the root attributes written from it
+  /// (rules, model, dt, strides, survival test, ...) or with its coordinates (which must also be
+  /// finite and monotonic), its run's attributes out of range, or its variables of other shapes.
+  explicit ScanFileReader(const std::string& path);
+  ~ScanFileReader();
+  ScanFileReader(const ScanFileReader&) = delete;
+  ScanFileReader& operator=(const ScanFileReader&) = delete;
+
+  const ScanRun& run() const { return run_; }
+  const std::string& configuration() const { return configuration_; }
+  const std::string& path() const;
+  std::int64_t size() const { return run_.spec.grid.size(); }
+
+  /// Configurations [first, first + count), each checked against the scan's own bounds:
+  /// statuses in their enumeration, strides completed in [0, strides] (all of them where the
+  /// status is ok), touchdowns survived in [-1, survival steps], integrator steps not negative,
+  /// and the VLO records of a configuration that completed its strides finite. Throws Error
+  /// naming the configuration otherwise.
+  ScanResults read(std::int64_t first, std::int64_t count) const;
+
+ private:
+  std::unique_ptr<const h5::Reader> file_;
+  ScanRun run_;
+  std::string configuration_;
+};
+
+/// Configurations a reader of a whole scan takes at a time: a few MiB of results.
+inline constexpr std::int64_t kScanReadChunk = std::int64_t{1} << 15;
+
+/// Calls `visit(results)` for every configuration of `file` in order, kScanReadChunk at a time.
+template <class Visit>
+void for_each_chunk(const ScanFileReader& file, Visit visit) {
+  for (std::int64_t first = 0; first < file.size(); first += kScanReadChunk) {
+    visit(file.read(first, std::min(kScanReadChunk, file.size() - first)));
+  }
+}
+
+/// The whole of a scan file, read and checked by ScanFileReader: memory in proportion to its
+/// grid (readers of large scans go chunk by chunk instead).
 ScanFile read_scan_file(const std::string& path);
 
 } // namespace slipwalk
