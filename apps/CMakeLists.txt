@@ -18,8 +18,9 @@ target_link_libraries(scan_grid PRIVATE slipwalk_team)
 # With Boost's headers (optional), it also times a straightforward Boost.Odeint loop beside ours.
 add_executable(slipwalk_benchmark slipwalk_benchmark.cpp)
 target_link_libraries(slipwalk_benchmark PRIVATE slipwalk_cli)
-target_compile_definitions(slipwalk_benchmark PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE:scan_grid>")
-add_dependencies(slipwalk_benchmark scan_grid)
+target_compile_definitions(slipwalk_benchmark PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE:scan_grid>"
+                                                     SLIPWALK_FIND_FIXED_POINTS="$<TARGET_FILE:find_fixed_points>")
+add_dependencies(slipwalk_benchmark scan_grid find_fixed_points)
 slipwalk_target_flags(slipwalk_benchmark)
 find_package(Boost 1.74 QUIET)
 if(Boost_FOUND)

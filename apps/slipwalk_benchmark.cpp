@@ -3,6 +3,8 @@
 // the comparisons (lockstep against one walker at a time, against a Boost.Odeint loop, 1 thread
 // against all) are ratios within one run of this program, since the machine may be shared.
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -100,29 +102,46 @@ std::size_t bytes_of(const ScanResults& r) {
          b(r.energy_error) + b(r.t_end) + b(r.integration_steps) + b(r.steps_survived) + b(r.survival_status);
 }
 
-/// A run of scan_grid: wall time [s], its RK4 steps (from its summary) and peak RSS [MiB].
+/// A run of an app: wall time [s], its RK4 steps (from a scan_grid summary) and peak RSS [MiB].
 struct ScanRunMeasure {
   double wall = 0.0;
   double steps = 0.0;
   double peak_rss_mib = 0.0;
+  bool ok = false; ///< exit status 0
 };
 
-ScanRunMeasure measure_scan_grid(const std::string& command) {
+/// Runs `command` through the shell, which execs it, so that the rusage wait4 gives is the
+/// app's own (RUSAGE_CHILDREN would give the largest of every child waited for so far).
+ScanRunMeasure measure_command(const std::string& command) {
   ScanRunMeasure m;
+  int out[2];
+  if (::pipe(out) != 0) return m;
   const auto t0 = std::chrono::steady_clock::now();
-  FILE* p = popen(command.c_str(), "r");
-  if (p == nullptr) return m;
+  const pid_t pid = ::fork();
+  if (pid < 0) return m;
+  if (pid == 0) {
+    ::dup2(out[1], STDOUT_FILENO);
+    ::close(out[0]);
+    ::close(out[1]);
+    const std::string exec = "exec " + command;
+    ::execl("/bin/sh", "sh", "-c", exec.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  ::close(out[1]);
+  FILE* p = ::fdopen(out[0], "r");
   char line[512];
-  while (std::fgets(line, sizeof line, p) != nullptr) {
+  while (p != nullptr && std::fgets(line, sizeof line, p) != nullptr) {
     const std::string text = line;
     const std::size_t at = text.find("RK4 steps: ");
     if (at != std::string::npos) m.steps = std::stod(text.substr(at + 11));
   }
-  if (pclose(p) != 0) m.steps = 0.0;
-  m.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (p != nullptr) std::fclose(p);
+  int status = 0;
   rusage u{};
-  getrusage(RUSAGE_CHILDREN, &u); // the largest of the children waited for: scan_grid (and its shell)
+  if (::wait4(pid, &status, 0, &u) != pid) return m;
+  m.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   m.peak_rss_mib = u.ru_maxrss / 1024.0;
+  m.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
   return m;
 }
 
@@ -231,6 +250,10 @@ int main(int argc, char** argv) {
   app.add_option("--ten-million", ten_million,
                  "also scan_grid on 10^7 configurations over (energy, alpha, y0, stiffness), streamed to a "
                  "file in this folder: its peak RSS and time (minutes)");
+  std::string hundred_million;
+  app.add_option("--hundred-million", hundred_million,
+                 "also find_fixed_points on a scan of 10^8 configurations (mostly invalid_energy) that "
+                 "scan_grid writes to a file in this folder: the peak RSS and time of each (minutes)");
   if (const int code = parse_command_line(app, argc, argv); code >= 0) return code;
   if (repeats < 1) {
     std::fprintf(stderr, "slipwalk_benchmark: error: --repeats must be at least 1\n");
@@ -495,9 +518,9 @@ int main(int argc, char** argv) {
                                 " -q --overwrite --energy-count 40 --alpha-count 50 --y0-count 100 "
                                 "--stiffness-min 10000 --stiffness-max 30000 --stiffness-count 50 -o " +
                                 out;
-    const ScanRunMeasure m = measure_scan_grid(command);
+    const ScanRunMeasure m = measure_command(command);
     std::remove(out.c_str());
-    if (m.steps <= 0) {
+    if (!m.ok || m.steps <= 0) {
       std::printf("\n10^7 configurations: scan_grid failed (%s)\n", command.c_str());
     } else {
       const double ns = m.wall * cores * 1e9 / m.steps;
@@ -507,6 +530,29 @@ int main(int argc, char** argv) {
           "step "
           "per thread (seed scan in memory: %.1f, %+.1f %%); peak RSS %.1f MiB\n",
           cores, m.wall, m.steps, ns, seed_ns, 100.0 * (ns / seed_ns - 1.0), m.peak_rss_mib);
+    }
+  }
+  if (!hundred_million.empty()) {
+    // The readers in bounded memory: find_fixed_points on a scan of 10^8 configurations, read
+    // a chunk at a time. Nearly all of them (energies below 700 J, under the potential energy
+    // of every start) end at once as invalid_energy, so the scan takes minutes, not days.
+    const std::string out = hundred_million + "/benchmark_1e8.h5";
+    const ScanRunMeasure scan = measure_command(std::string(SLIPWALK_SCAN_GRID) +
+                                                " -q --overwrite --energy-min 0 --energy-max 700 "
+                                                "--energy-count 1000 --alpha-count 100 --y0-count 1000 "
+                                                "-o " +
+                                                out);
+    const ScanRunMeasure find =
+        scan.ok ? measure_command(std::string(SLIPWALK_FIND_FIXED_POINTS) + " " + out + " > /dev/null")
+                : ScanRunMeasure{};
+    std::remove(out.c_str());
+    if (!scan.ok || !find.ok) {
+      std::printf("\n10^8 configurations: %s failed\n", scan.ok ? "find_fixed_points" : "scan_grid");
+    } else {
+      std::printf(
+          "\n10^8 configurations (energies 0 to 700 J, nearly all invalid_energy): scan_grid %.1f s wall, "
+          "peak RSS %.1f MiB; find_fixed_points on its file %.1f s wall, peak RSS %.1f MiB\n",
+          scan.wall, scan.peak_rss_mib, find.wall, find.peak_rss_mib);
     }
   }
   std::printf("\nload average at end %s\n", load_average().c_str());
