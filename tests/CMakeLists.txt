@@ -25,6 +25,8 @@ slipwalk_test(numeric_tests SOURCES numeric/rk4_order.cpp numeric/event_location
 
 # Continuation of gait families and their bifurcations (the gait atlas).
 slipwalk_test(continuation_tests SOURCES numeric/continuation.cpp)
+# The curve-following layer alone, on analytic curves: fast enough for the sanitizer stage.
+slipwalk_test(curve_tests SOURCES numeric/curves.cpp)
 slipwalk_test(gait_atlas_app_tests SOURCES apps/gait_atlas_app.cpp LIBRARIES slipwalk_h5)
 target_compile_definitions(gait_atlas_app_tests PRIVATE SLIPWALK_GAIT_ATLAS="$<TARGET_FILE:gait_atlas>")
 add_dependencies(gait_atlas_app_tests gait_atlas)

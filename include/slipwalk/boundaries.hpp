@@ -78,8 +78,8 @@ struct CurveSample {
   double residual = 0.0; ///< max |F| of the whole defining system (P - z both components, test)
 };
 
-/// A bifurcation curve in two parameters.
-struct BoundaryCurve {
+/// A bifurcation curve in two parameters: its curve of the unknowns and what the files record.
+struct BoundaryCurve : SampledCurve {
   BifurcationKind kind = BifurcationKind::fold;
   EndReason end = EndReason::none; ///< for an end's curve: which end
   FamilyKind family = FamilyKind::symmetric;
@@ -88,10 +88,8 @@ struct BoundaryCurve {
   /// Why the curve ends before its first and after its last point.
   std::array<EndReason, 2> ends{EndReason::none, EndReason::none};
   std::array<Status, 2> end_status{Status::running, Status::running}; ///< where a stride fails
-  int origin = -1;                ///< the bifurcation it was started from (an index of the caller's), else -1
-  int continues = -1;             ///< the curve at whose end it was started (the caller's index), else -1
-  std::vector<Eigen::VectorXd> x; ///< the unknowns at the points
-  std::vector<Eigen::VectorXd> tangents;
+  int origin = -1;    ///< the bifurcation it was started from (an index of the caller's), else -1
+  int continues = -1; ///< the curve at whose end it was started (the caller's index), else -1
 };
 
 /// A rectangle of the parameter plane [their units].
@@ -194,39 +192,6 @@ struct BifurcationSystem {
   }
 };
 
-namespace detail {
-
-/// The interpolant of the curve through `xs` (unit tangents `ts`) near x, with the coordinate
-/// it was matched in: on each segment, at the point where the parameter coordinate that changes
-/// most along the segment equals x's, where every unknown is within `tolerance` of x's.
-inline std::vector<std::pair<Eigen::VectorXd, Eigen::Index>> curve_near(
-    const std::vector<Eigen::VectorXd>& xs, const std::vector<Eigen::VectorXd>& ts,
-    Eigen::Index first_parameter, const Eigen::VectorXd& x, double tolerance) {
-  std::vector<std::pair<Eigen::VectorXd, Eigen::Index>> near;
-  for (std::size_t i = 0; i + 1 < xs.size(); ++i) {
-    const Eigen::VectorXd& xa = xs[i];
-    const Eigen::VectorXd& xb = xs[i + 1];
-    Eigen::Index c = first_parameter;
-    (xb - xa).tail(xa.size() - first_parameter).cwiseAbs().maxCoeff(&c);
-    c += first_parameter;
-    if ((x(c) - xa(c)) * (x(c) - xb(c)) > 0.0) continue;
-    if ((x - xa).cwiseAbs().maxCoeff() > (xb - xa).cwiseAbs().maxCoeff() + 0.1) continue;
-    const double h = (xb - xa).norm();
-    const double sign = xb(c) >= xa(c) ? 1.0 : -1.0;
-    double lo = 0.0;
-    double hi = 1.0;
-    for (int k = 0; k < 60; ++k) {
-      const double mid = 0.5 * (lo + hi);
-      ((hermite(xa, ts[i], xb, ts[i + 1], h, mid)(c) - x(c)) * sign < 0.0 ? lo : hi) = mid;
-    }
-    Eigen::VectorXd at = hermite(xa, ts[i], xb, ts[i + 1], h, 0.5 * (lo + hi));
-    if ((at - x).cwiseAbs().maxCoeff() < tolerance) near.emplace_back(std::move(at), c);
-  }
-  return near;
-}
-
-} // namespace detail
-
 /// The unknowns of bifurcation `b` (located on a family in one of `box`'s parameters) in the
 /// curve system of `box` at the map point (settings, energy).
 template <class Walkers>
@@ -261,26 +226,13 @@ std::optional<BifurcationSystem<Walkers>> curve_system(const WalkSettings& setti
 }
 
 /// Whether the unknowns x of a bifurcation lie on `curve`, `system` being the bifurcation's own
-/// curve system: x is within kSameFamily of one of the curve's ends (where curves that go on
-/// from each other meet, each end located on its own bound), or the curve's point at x's
-/// coordinate, corrected onto the curve from its interpolant there (where that is within
-/// kNearFamily of x), is within kSameFamily of x.
+/// curve system: a curve of the same bifurcation that contains x (SampledCurve::contains, the
+/// two parameters last).
 template <class Walkers>
 bool on_boundary_curve(const BoundaryCurve& curve, const BifurcationSystem<Walkers>& system,
                        const Eigen::VectorXd& x, const ContinuationOptions& o) {
-  if (curve.kind != system.kind || curve.end != system.end || curve.family != system.gait.kind ||
-      curve.x.empty() || curve.x[0].size() != x.size())
-    return false;
-  for (const Eigen::VectorXd* end : {&curve.x.front(), &curve.x.back()}) {
-    if ((*end - x).cwiseAbs().maxCoeff() < kSameFamily) return true;
-  }
-  for (const auto& [near, c] : detail::curve_near(curve.x, curve.tangents, x.size() - 2, x, kNearFamily)) {
-    Eigen::VectorXd fix = Eigen::VectorXd::Zero(x.size());
-    fix(c) = 1.0;
-    const auto on = correct(system, near, x, fix, o);
-    if (on && (on->first - x).cwiseAbs().maxCoeff() < kSameFamily) return true;
-  }
-  return false;
+  return curve.kind == system.kind && curve.end == system.end && curve.family == system.gait.kind &&
+         curve.contains(system, x, x.size() - 2, kGaitCloseness, o);
 }
 
 /// Follows the curve of bifurcation `b` over `box` from the map point
@@ -301,8 +253,8 @@ std::optional<BoundaryCurve> follow_curve(const WalkSettings& settings, double e
   // Fix the second parameter at the start: the point is then the one b located.
   Eigen::VectorXd fix = Eigen::VectorXd::Zero(n);
   fix(n - 1) = 1.0;
-  auto c = correct(system, x0, x0, fix, o.continuation);
-  if (!c) return std::nullopt;
+  const std::optional<Point> start = start_point(system, x0, fix, q1, o.continuation);
+  if (!start) return std::nullopt;
 
   BoundaryCurve curve;
   curve.kind = b.kind;
@@ -315,21 +267,19 @@ std::optional<BoundaryCurve> follow_curve(const WalkSettings& settings, double e
                                     box.max[1] / continuation_scale(box.parameters[1])};
   ContinuationOptions co = o.continuation;
   co.max_points = o.max_points;
-  const auto sample = [&](const Point& p, double s) {
-    const Eigen::Vector2d f = p.value.gait.fixed_point_residual;
-    return CurveSample{sample_of(p.value.gait, s), p.value.test,
-                       std::max(f.cwiseAbs().maxCoeff(), std::fabs(p.value.test))};
-  };
   const auto stance = [&](const Point& p) { return stance_margin(system.gait, p.value.gait); };
-  // Walks one way: the points after the start, their arclengths, and why it ended.
-  const auto walk = [&](Point start, std::vector<Point>& points, std::vector<double>& lengths) {
+  const auto margin = stability_margin(b.kind);
+  const EndReason stops = b.kind == BifurcationKind::neimark_sacker ? EndReason::strong_resonance
+                          : b.kind == BifurcationKind::end          ? EndReason::end_unstable
+                                                                    : EndReason::stops_bounding;
+  // Walks one way, ending where the first bound is crossed: the box's edges, where the curve
+  // stops bounding stable gaits, and the ends of walking that are not the curve's own. Returns
+  // the walk and why it ended.
+  const auto walk = [&](const Point& from) {
     Remembered<Value, decltype(stance)> remembered(stance);
     const Eigen::VectorXd reference = system.reference;
-    double s = 0.0;
-    detail::Ending why;
-    const Point first = start;
-    const auto margin = stability_margin(b.kind);
-    const auto visit = [&](const Point& a, const Point& bpt, double step) {
+    detail::Ending ending;
+    const auto visit = [&](Walk<Value>& w, const Point& a, const Point& bpt, double step) {
       FirstCrossing<BifurcationSystem<Walkers>, Value, EndReason> ends(system, a, step, co);
       for (int k = 0; k < 2; ++k) {
         const Eigen::Index i = q1 + k;
@@ -338,12 +288,8 @@ std::optional<BoundaryCurve> follow_curve(const WalkSettings& settings, double e
         ends.check(EndReason::range_start, a.x(i) - q_min[k], bpt.x(i) - q_min[k],
                    [&](const Point& p) { return p.x(i) - q_min[k]; });
       }
-      ends.check(b.kind == BifurcationKind::neimark_sacker ? EndReason::strong_resonance
-                 : b.kind == BifurcationKind::end          ? EndReason::end_unstable
-                                                           : EndReason::stops_bounding,
-                 margin(a.value.gait.map_jacobian), margin(bpt.value.gait.map_jacobian),
+      ends.check(stops, margin(a.value.gait.map_jacobian), margin(bpt.value.gait.map_jacobian),
                  [&](const Point& p) { return margin(p.value.gait.map_jacobian); });
-      // The ends of walking, where the curve is not that end's own.
       const auto edge = [&](EndReason reason, const auto& f) {
         if (system.end != reason) ends.check(reason, f(a), f(bpt), f);
       };
@@ -351,54 +297,33 @@ std::optional<BoundaryCurve> follow_curve(const WalkSettings& settings, double e
       edge(EndReason::reaches_l0, [&](const Point& p) { return remembered(p); });
       if (ends.unresolved()) return Step::shorter;
       if (ends.point()) {
-        why = {ends.reason(), Status::running, {}};
+        ending = {ends.reason(), Status::running, {}};
         // A walk that starts on the bound (a curve that goes on from another's end, the wrong
         // way) ends at its start, which is a point already.
-        if (const double along = ends.along(*ends.point()); along > 0.0) {
-          points.push_back(std::move(*ends.point()));
-          lengths.push_back(s + along);
-        }
+        if (const double along = ends.along(*ends.point()); along > 0.0)
+          w.add(*ends.point(), w.length() + along);
         return Step::stop;
       }
-      if (points.size() > 2 && passes_through(a, bpt, first, kNearFamily)) {
-        why = {EndReason::closes, Status::running, {}};
-        return Step::stop;
-      }
-      s += step;
-      points.push_back(bpt);
-      lengths.push_back(s);
       if (b.family == FamilyKind::symmetric)
         system.reference = symmetric_normal(bpt.value.gait, system.reference).n;
       return Step::accept;
     };
-    Value failure;
-    const WalkEnd how = walk_curve(system, std::move(start), co, visit, failure);
+    Walk<Value> w = walk_along(system, from, co, kGaitCloseness, visit);
     system.reference = reference;
-    if (how == WalkEnd::min_step) why = detail::failure_ending(failure);
-    if (how == WalkEnd::max_points) why = {EndReason::max_points, Status::running, {}};
-    return why;
+    if (w.end == WalkEnd::min_step) ending = detail::failure_ending(w.failure);
+    if (w.end == WalkEnd::max_points) ending = {EndReason::max_points, Status::running, {}};
+    if (w.end == WalkEnd::closed) ending = {EndReason::closes, Status::running, {}};
+    return std::pair{std::move(w), std::move(ending)};
   };
-  const Eigen::VectorXd t = kernel_vector(c->second.jacobian, q1, 1.0);
-  const Point start{c->first, c->second, t};
-  std::vector<Point> forward;
-  std::vector<Point> backward;
-  std::vector<double> s_forward;
-  std::vector<double> s_backward;
-  const detail::Ending after = walk(start, forward, s_forward);
-  Point reversed = start;
-  reversed.tangent = -t;
-  const detail::Ending before = walk(reversed, backward, s_backward);
-  curve.ends = {before.end, after.end};
-  curve.end_status = {before.status, after.status};
-  const double offset = s_backward.empty() ? 0.0 : s_backward.back();
-  const auto add = [&](const Point& p, double s, double orient) {
-    curve.points.push_back(sample(p, s));
-    curve.x.push_back(p.x);
-    curve.tangents.push_back(orient * p.tangent);
-  };
-  for (std::size_t i = backward.size(); i-- > 0;) add(backward[i], offset - s_backward[i], -1.0);
-  add(start, offset, 1.0);
-  for (std::size_t i = 0; i < forward.size(); ++i) add(forward[i], offset + s_forward[i], 1.0);
+  const auto [backward, forward] = follow_both_ways(*start, walk);
+  curve.ends = {backward.second.end, forward.second.end};
+  curve.end_status = {backward.second.status, forward.second.status};
+  in_curve_order(*start, backward.first, forward.first, [&](const Point& p, double s, double orientation) {
+    const Eigen::Vector2d f = p.value.gait.fixed_point_residual;
+    curve.points.push_back(CurveSample{sample_of(p.value.gait, s), p.value.test,
+                                       std::max(f.cwiseAbs().maxCoeff(), std::fabs(p.value.test))});
+    curve.add(p, orientation);
+  });
   return curve;
 }
 

@@ -25,12 +25,21 @@
 /// (F'(x), (n-1) x n). Systems add their own fields (the stride, its eigenvalues) for the
 /// caller. The unknowns are expected to be scaled so that a unit step means a comparable
 /// change in each.
+///
+/// Above the single walk (walk_curve) lies the curve layer that families of gaits (families.hpp)
+/// and bifurcation curves (boundaries.hpp) share: walk_along keeps a walk's points and ends it
+/// where it closes on itself, follow_both_ways walks from a start both ways, in_curve_order
+/// puts the two walks in one order of arclength, and a SampledCurve keeps a curve's points and
+/// tells whether a point lies on it. The callers supply only their visitors (their bounds and
+/// test functions) and what they record of each point.
 #include <Eigen/Dense>
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <utility>
+#include <vector>
 
 #include <slipwalk/events.hpp>
 
@@ -294,6 +303,7 @@ enum class WalkEnd : std::int8_t {
   stopped,    ///< the visitor stopped it
   min_step,   ///< no step above min_step could be taken
   max_points, ///< max_points taken
+  closed,     ///< the walk passed its start: the curve is a closed loop (walk_along)
 };
 
 /// Walks along the curve from `start`, in the direction of its tangent, with step control.
@@ -327,6 +337,166 @@ WalkEnd walk_curve(const System& system, CurvePoint<Value> start, const Continua
     }
   }
   return WalkEnd::max_points;
+}
+
+/// Where a point is on a curve, in the system's scaled units: a point within `near` of the
+/// curve's interpolant is corrected onto the curve and compared there, and one within `same` of
+/// the curve is on it. A walk that passes within `near` of its start has closed on itself.
+struct Closeness {
+  double near = 1e-4;
+  double same = 1e-6;
+};
+
+/// A walk along a curve one way from its start: the points after the start in order, with their
+/// arclengths from it, and how it ended.
+template <class Value>
+struct Walk {
+  std::vector<CurvePoint<Value>> points;
+  std::vector<double> arclength;
+  WalkEnd end = WalkEnd::stopped;
+  Value failure{}; ///< on WalkEnd::min_step, as walk_curve gives it
+
+  /// The arclength walked so far: that of the last point, 0 before any.
+  double length() const { return arclength.empty() ? 0.0 : arclength.back(); }
+  void add(CurvePoint<Value> p, double s) {
+    points.push_back(std::move(p));
+    arclength.push_back(s);
+  }
+  /// Puts p first, `d` before the walk's first point (a start off the curve's own start).
+  void prepend(CurvePoint<Value> p, double d) {
+    for (double& s : arclength) s += d;
+    points.insert(points.begin(), std::move(p));
+    arclength.insert(arclength.begin(), d);
+  }
+};
+
+/// Walks along the curve from `start` by walk_curve, keeping the points. Each step that corrects
+/// goes to `visit(walk, a, b, step)`, the walk holding the points up to a; a step it accepts adds
+/// b, unless it passes through the start after more than two points (the walk then ends
+/// WalkEnd::closed at a). A visitor that stops the walk may add the point where it ends.
+template <ContinuationSystem System, class Value, class Visit>
+Walk<Value> walk_along(const System& system, const CurvePoint<Value>& start, const ContinuationOptions& o,
+                       const Closeness& closeness, Visit visit) {
+  Walk<Value> w;
+  bool closed = false;
+  const auto step = [&](const CurvePoint<Value>& a, const CurvePoint<Value>& b, double ds) {
+    const Step what = visit(w, a, b, ds);
+    if (what != Step::accept) return what;
+    if (w.points.size() > 2 && passes_through(a, b, start, closeness.near)) {
+      closed = true;
+      return Step::stop;
+    }
+    w.add(b, w.length() + ds);
+    return Step::accept;
+  };
+  w.end = walk_curve(system, start, o, step, w.failure);
+  if (closed) w.end = WalkEnd::closed;
+  return w;
+}
+
+/// A curve followed both ways from a point: `walk(start)` forward, along its tangent, then
+/// backward from the start with its tangent reversed. Returns {backward, forward}.
+template <class Value, class WalkOneWay>
+auto follow_both_ways(const CurvePoint<Value>& start, WalkOneWay walk) {
+  auto forward = walk(start);
+  CurvePoint<Value> reversed = start;
+  reversed.tangent = -reversed.tangent;
+  auto backward = walk(reversed);
+  return std::pair{std::move(backward), std::move(forward)};
+}
+
+/// The point of the curve through x (of `system`), corrected from x in the hyperplane through x
+/// normal to `normal`, with its unit tangent's `component`-th entry positive (kernel_vector).
+template <ContinuationSystem System>
+auto start_point(const System& system, const Eigen::VectorXd& x, const Eigen::VectorXd& normal,
+                 Eigen::Index component, const ContinuationOptions& o)
+    -> std::optional<CurvePoint<decltype(system.evaluate(x))>> {
+  auto c = correct(system, x, x, normal, o);
+  if (!c) return std::nullopt;
+  Eigen::VectorXd t = kernel_vector(c->second.jacobian, component, 1.0);
+  return CurvePoint<decltype(system.evaluate(x))>{std::move(c->first), std::move(c->second), std::move(t)};
+}
+
+/// A curve of samples: the continuation's unknowns at its points in order of arclength, with
+/// their unit tangents along that order, and whether a point lies on it.
+struct SampledCurve {
+  std::vector<Eigen::VectorXd> x;
+  std::vector<Eigen::VectorXd> tangents;
+
+  /// Appends p, its tangent times `orientation` (-1 for a point of a walk backward).
+  template <class Value>
+  void add(const CurvePoint<Value>& p, double orientation) {
+    x.push_back(p.x);
+    tangents.push_back(orientation * p.tangent);
+  }
+
+  /// The curve's interpolant near `p`, with the coordinate it was matched in: on each segment
+  /// whose span in that coordinate, the one of the parameters (the unknowns from
+  /// `first_parameter` on) that changes most along the segment, holds p's, the interpolant's
+  /// point there, where every unknown is within `tolerance` of p's.
+  std::vector<std::pair<Eigen::VectorXd, Eigen::Index>> near(const Eigen::VectorXd& p,
+                                                             Eigen::Index first_parameter,
+                                                             double tolerance) const {
+    std::vector<std::pair<Eigen::VectorXd, Eigen::Index>> found;
+    for (std::size_t i = 0; i + 1 < x.size(); ++i) {
+      const Eigen::VectorXd& xa = x[i];
+      const Eigen::VectorXd& xb = x[i + 1];
+      Eigen::Index c = first_parameter;
+      (xb - xa).tail(xa.size() - first_parameter).cwiseAbs().maxCoeff(&c);
+      c += first_parameter;
+      if ((p(c) - xa(c)) * (p(c) - xb(c)) > 0.0) continue;
+      if ((p - xa).cwiseAbs().maxCoeff() > (xb - xa).cwiseAbs().maxCoeff() + 0.1) continue;
+      const double h = (xb - xa).norm();
+      // The fraction u where the interpolant's coordinate c equals p's, by bisection.
+      const double sign = xb(c) >= xa(c) ? 1.0 : -1.0;
+      double lo = 0.0;
+      double hi = 1.0;
+      for (int k = 0; k < 60; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        ((detail::hermite(xa, tangents[i], xb, tangents[i + 1], h, mid)(c) - p(c)) * sign < 0.0 ? lo : hi) =
+            mid;
+      }
+      Eigen::VectorXd at = detail::hermite(xa, tangents[i], xb, tangents[i + 1], h, 0.5 * (lo + hi));
+      if ((at - p).cwiseAbs().maxCoeff() < tolerance) found.emplace_back(std::move(at), c);
+    }
+    return found;
+  }
+
+  /// Whether `p` lies on the curve, the solution curve of `system`: p within closeness.same of
+  /// one of the curve's ends (where curves that go on from each other meet, each end located on
+  /// its own bound), or the curve's point at p's coordinate, corrected onto the curve from its
+  /// interpolant there (where that is within closeness.near of p), within closeness.same of p.
+  template <ContinuationSystem System>
+  bool contains(const System& system, const Eigen::VectorXd& p, Eigen::Index first_parameter,
+                const Closeness& closeness, const ContinuationOptions& o) const {
+    if (x.empty() || x.front().size() != p.size()) return false;
+    for (const Eigen::VectorXd* end : {&x.front(), &x.back()}) {
+      if ((*end - p).cwiseAbs().maxCoeff() < closeness.same) return true;
+    }
+    for (const auto& [at, c] : near(p, first_parameter, closeness.near)) {
+      Eigen::VectorXd fix = Eigen::VectorXd::Zero(p.size());
+      fix(c) = 1.0;
+      const auto on = correct(system, at, p, fix, o);
+      if (on && (on->first - p).cwiseAbs().maxCoeff() < closeness.same) return true;
+    }
+    return false;
+  }
+};
+
+/// Calls record(point, arclength, orientation) for each point of the curve followed both ways
+/// from `start`, in order of arclength from the curve's first point: `backward` reversed
+/// (orientation -1: its tangents point backward), the start, `forward`. Returns the start's
+/// arclength, the length of `backward`.
+template <class Value, class Record>
+double in_curve_order(const CurvePoint<Value>& start, const Walk<Value>& backward, const Walk<Value>& forward,
+                      Record record) {
+  const double offset = backward.length();
+  for (std::size_t i = backward.points.size(); i-- > 0;)
+    record(backward.points[i], offset - backward.arclength[i], -1.0);
+  record(start, offset, 1.0);
+  for (std::size_t i = 0; i < forward.points.size(); ++i)
+    record(forward.points[i], offset + forward.arclength[i], 1.0);
+  return offset;
 }
 
 } // namespace slipwalk

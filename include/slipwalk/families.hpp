@@ -100,16 +100,13 @@ inline bool bounds_stable_gaits(const Bifurcation& b) {
   return stability_margin(b.kind)(j) > 0.0;
 }
 
-/// A family of gaits in one parameter.
-struct Branch {
+/// A family of gaits in one parameter: its curve of the continuation's unknowns (where a later
+/// start is checked against the family) and what the files record of its points.
+struct Branch : SampledCurve {
   FamilyKind kind = FamilyKind::symmetric;
   Parameter parameter = Parameter::alpha;
   std::vector<GaitSample> points; ///< in order of arclength
   int parent = -1;                ///< the family it was born from, or -1 for one started from a gait
-  /// The continuation's unknowns and unit tangents at the points: where a later start is
-  /// checked against the family.
-  std::vector<Eigen::VectorXd> x;
-  std::vector<Eigen::VectorXd> tangents;
 };
 
 /// A start of a family closer than this to a family already followed, at the same parameter,
@@ -122,6 +119,9 @@ inline constexpr double kSameFamily = 1e-6;
 /// there (the interpolant's own error, some h^4 / 384 at steps h up to 0.1 in the scaled
 /// unknowns, is far above kSameFamily).
 inline constexpr double kNearFamily = 1e-4;
+
+/// Where a gait is on a family or a bifurcation curve, and where a walk closes on itself.
+inline constexpr Closeness kGaitCloseness{kNearFamily, kSameFamily};
 
 struct FamilyOptions {
   Parameter parameter = Parameter::alpha;
@@ -202,33 +202,6 @@ inline Eigen::VectorXd convert_unknowns(const Eigen::VectorXd& x, FamilyKind fro
     out << x(0), 0.0, x.tail(q);
   }
   return out;
-}
-
-/// The interpolant of the branch at the parameter of the unknowns `x` (state then the one
-/// parameter last), on each segment that spans x's parameter where it lies within `tolerance`
-/// of x's state.
-inline std::vector<Eigen::VectorXd> branch_near(const Branch& b, const Eigen::VectorXd& x, double tolerance) {
-  std::vector<Eigen::VectorXd> near;
-  const Eigen::Index qi = x.size() - 1;
-  for (std::size_t i = 0; i + 1 < b.x.size(); ++i) {
-    const Eigen::VectorXd& xa = b.x[i];
-    const Eigen::VectorXd& xb = b.x[i + 1];
-    if ((x(qi) - xa(qi)) * (x(qi) - xb(qi)) > 0.0) continue;
-    if ((x.head(qi) - xa.head(qi)).cwiseAbs().maxCoeff() > 0.1) continue;
-    const double h = (xb - xa).norm();
-    // The fraction u where the interpolant's parameter equals x's, by bisection.
-    double lo = 0.0;
-    double hi = 1.0;
-    const double sign = xb(qi) >= xa(qi) ? 1.0 : -1.0;
-    for (int k = 0; k < 60; ++k) {
-      const double mid = 0.5 * (lo + hi);
-      const double q = hermite(xa, b.tangents[i], xb, b.tangents[i + 1], h, mid)(qi);
-      ((q - x(qi)) * sign < 0.0 ? lo : hi) = mid;
-    }
-    Eigen::VectorXd at = hermite(xa, b.tangents[i], xb, b.tangents[i + 1], h, 0.5 * (lo + hi));
-    if ((at.head(qi) - x.head(qi)).cwiseAbs().maxCoeff() < tolerance) near.push_back(std::move(at));
-  }
-  return near;
 }
 
 inline std::string format_number(double v) {
@@ -347,80 +320,51 @@ class FamilyTracer {
     return {settings_, energy_, kind, {o_.parameter}, o_.derivatives, walkers_};
   }
 
-  // One walk: the points after `start` in its direction, and what was located on the way.
-  struct Walk {
-    std::vector<detail::GaitPoint> points;
-    std::vector<double> arclength;
-    std::vector<std::pair<Bifurcation, LocatedPoint>> events; // arclength in .at
+  using Point = detail::GaitPoint;
+  using Event = std::pair<Bifurcation, LocatedPoint>; // arclength in .at, from its walk's start
+
+  // One walk along a family: its points, and what was located on the way.
+  struct FamilyWalk {
+    Walk<GaitValue> curve;
+    std::vector<Event> events;
   };
 
-  Walk walk(const GaitSystem<Walkers>& system, const detail::GaitPoint& start) const {
-    using Point = detail::GaitPoint;
-    Walk w;
-    const Eigen::Index qi = system.size() - 1;
-    const double scale = continuation_scale(o_.parameter);
-    const double q_min = o_.min / scale;
-    const double q_max = o_.max / scale;
-    const FamilyKind kind = system.kind;
-    const int touchdowns = start.value.stride.touchdowns;
-    const int takeoffs = start.value.stride.takeoffs;
-    ContinuationOptions c = o_.continuation;
-    c.max_points = o_.max_points;
-    double s = 0.0;
-    const auto add_event = [&](BifurcationKind k, const detail::Ending& e, const std::string& words,
-                               const Point& p, double at_s, double value) {
-      Bifurcation b{k, e.end, e.status, words, kind, -1, sample_of(p.value, at_s), value};
-      w.events.push_back({b, LocatedPoint{p.x, p.tangent}});
-    };
-    const auto end_at = [&](const detail::Ending& e, const Point& p, double at_s) {
-      add_event(BifurcationKind::end, e, e.words(), p, at_s, 0.0);
-    };
-    const auto determinant = [](BifurcationKind k) {
-      return [k](const Point& p) { return determinant_test(k, p.value.map_jacobian); };
-    };
-    // The symmetric family's branch-point factor, its normal oriented by the tangent (y, q).
-    const auto symmetric_branch = [](const Point& p) {
-      const Eigen::Vector2d normal(-p.tangent(1), p.tangent(0));
-      return symmetric_branch_test(p.value, symmetric_normal(p.value, normal));
-    };
-    const auto q_of = [qi](const Point& p) { return p.x(qi); };
-    const auto tangent_q = [qi](const Point& p) { return p.tangent(qi); };
-    const auto stance = [&](const Point& p) { return stance_margin(system, p.value); };
-    Remembered<GaitValue, decltype(stance)> remembered(stance);
-    const auto height = [&](const Point& p) { return remembered(p); };
-    const auto touchdown_margin = [](const Point& p) {
-      return p.value.z.y - p.value.settings.model.leg_length * std::sin(p.value.settings.touchdown_angle);
-    };
-    const Point& first = start;
-    const auto visit = [&](const Point& a, const Point& b, double step) {
-      // Ends located on the curve (a bound of the parameter, y* at l0 or at the touchdown
-      // height): the first crossed ends the walk.
-      FirstCrossing<GaitSystem<Walkers>, GaitValue, EndReason> ends(system, a, step, c);
-      const auto along = [&](const Point& p) { return s + ends.along(p); };
-      ends.check(EndReason::range_end, q_max - q_of(a), q_max - q_of(b),
-                 [&](const Point& p) { return q_max - q_of(p); });
-      ends.check(EndReason::range_start, q_of(a) - q_min, q_of(b) - q_min,
-                 [&](const Point& p) { return q_of(p) - q_min; });
-      ends.check(EndReason::reaches_l0, height(a), height(b), height);
-      // Below the touchdown height a VLO with vy <= 0 never touches down (its guard never
-      // becomes positive); rising, it does, so that is no end.
-      if (b.value.z.vy <= 0.0) {
-        ends.check(EndReason::reaches_touchdown, touchdown_margin(a), touchdown_margin(b), touchdown_margin);
-      }
+  // The stance margin of a family's gaits, for Remembered.
+  struct StanceMargin {
+    const GaitSystem<Walkers>* system;
+    double operator()(const Point& p) const { return stance_margin(*system, p.value); }
+  };
+
+  // The visitor of one walk along a family (walk_along): what a step from a to b reaches, each
+  // end and bifurcation a named predicate of the step's points, and the events located.
+  class StepJudge {
+   public:
+    StepJudge(const GaitSystem<Walkers>& system, const FamilyOptions& o, const ContinuationOptions& c,
+              const Point& start)
+        : system_(system),
+          c_(c),
+          qi_(system.size() - 1),
+          q_min_(o.min / continuation_scale(o.parameter)),
+          q_max_(o.max / continuation_scale(o.parameter)),
+          touchdowns_(start.value.stride.touchdowns),
+          takeoffs_(start.value.stride.takeoffs),
+          height_(StanceMargin{&system}) {}
+
+    Step operator()(Walk<GaitValue>& w, const Point& a, const Point& b, double step) {
+      // Ends located on the curve: the first crossed ends the walk, after the bifurcations before it.
+      FirstCrossing<GaitSystem<Walkers>, GaitValue, EndReason> ends(system_, a, step, c_);
+      check_bounds(ends, a, b);
       if (ends.unresolved()) return Step::shorter;
-      std::optional<Point>& end_point = ends.point();
-      if (b.value.stride.touchdowns != touchdowns || b.value.stride.takeoffs != takeoffs) {
+      const double s = w.length();
+      if (contact_sequence_changes(b)) {
         end_at({EndReason::contact_sequence, Status::running,
                 std::to_string(b.value.stride.touchdowns) + " touchdowns, " +
                     std::to_string(b.value.stride.takeoffs) + " take-offs a stride"},
                a, s);
         return Step::stop;
       }
-      if (kind == FamilyKind::period_two &&
-          std::max(std::fabs(b.value.stride.next.y - b.value.z.y),
-                   std::fabs(b.value.stride.next.vy - b.value.z.vy)) < kSameFamily) {
-        w.points.push_back(b);
-        w.arclength.push_back(s + step);
+      if (meets_period_one(b)) {
+        w.add(b, s + step);
         end_at({EndReason::meets_period_one, Status::running, {}}, b, s + step);
         return Step::stop;
       }
@@ -432,120 +376,188 @@ class FamilyTracer {
                a, s);
         return Step::stop;
       }
-      // An asymmetric family crosses the symmetric one only at isolated branch points; a point
-      // on it is a jump onto the symmetric family.
-      if (kind == FamilyKind::asymmetric && std::fabs(b.value.z.vy) < kSymmetric) return Step::shorter;
-      if (kind == FamilyKind::symmetric &&
-          b.value.fixed_point_residual.cwiseAbs().maxCoeff() > 1e3 * c.tolerance) {
+      if (jumps_onto_symmetric(b)) return Step::shorter;
+      if (leaves_symmetric(b)) {
         end_at({EndReason::leaves_symmetric, Status::running, {}}, a, s);
         return Step::stop;
       }
-      // Bifurcations: sign changes of the test functions, each located, those before an end kept.
-      const double limit_s = end_point ? along(*end_point) : s + step;
-      const auto check = [&](BifurcationKind k, auto f, const char* words) {
-        const double fa = f(a);
-        const double fb = f(b);
-        if ((fa > 0.0) == (fb > 0.0) || fa == 0.0) return;
-        auto p = locate_along(system, a, step, fa, fb, f, c);
-        if (!p || along(*p) > limit_s) return;
-        const Eigen::Matrix2d& j = p->value.map_jacobian;
-        if (k == BifurcationKind::neimark_sacker && !complex_pair(j)) return; // a neutral saddle
-        // A sign change that is not a zero of the determinant is a test function's jump where
-        // the map's derivatives are no longer resolved (at a family's singular end).
-        if (std::fabs(determinant_test(k, j)) > 1e-6 * (1.0 + j.norm())) return;
-        add_event(k, {}, words, *p, along(*p), determinant_test(k, j));
-      };
-      // A fold is located on det(J - I), which changes sign there with the tangent's parameter
-      // component (for the symmetric family through its factor n_y).
-      const bool turned = (tangent_q(a) > 0.0) != (tangent_q(b) > 0.0);
-      if (turned)
-        check(BifurcationKind::fold, determinant(BifurcationKind::fold),
-              "a real eigenvalue through +1; the family turns back");
-      if (kind == FamilyKind::symmetric) {
-        check(BifurcationKind::branch_point, symmetric_branch,
-              "a real eigenvalue through +1 without a turn: asymmetric gaits cross the symmetric family");
-      } else if (!turned) {
-        check(BifurcationKind::branch_point, determinant(BifurcationKind::branch_point),
-              "a real eigenvalue through +1 without a turn: another family crosses this one");
-      }
-      check(BifurcationKind::flip, determinant(BifurcationKind::flip),
-            "a real eigenvalue through -1: a period-two family is born");
-      check(BifurcationKind::neimark_sacker, determinant(BifurcationKind::neimark_sacker),
-            "a complex pair through the unit circle");
+      std::optional<Point>& end_point = ends.point();
+      const double limit_s = end_point ? s + ends.along(*end_point) : s + step;
+      locate_bifurcations(a, b, step, s, limit_s);
       if (end_point) {
-        w.points.push_back(*end_point);
-        w.arclength.push_back(limit_s);
+        w.add(*end_point, limit_s);
         end_at({ends.reason(), Status::running, {}}, *end_point, limit_s);
         return Step::stop;
       }
-      // Closed on itself: the start lies within this step, on the curve.
-      if (w.points.size() > 2 && passes_through(a, b, first, kNearFamily)) {
-        end_at({EndReason::closes, Status::running, {}}, a, s);
-        return Step::stop;
-      }
-      s += step;
-      w.points.push_back(b);
-      w.arclength.push_back(s);
       return Step::accept;
-    };
-    GaitValue failure;
-    const WalkEnd how = walk_curve(system, start, c, visit, failure);
-    const Point& last = w.points.empty() ? start : w.points.back();
-    const double last_s = w.arclength.empty() ? 0.0 : w.arclength.back();
-    if (how == WalkEnd::min_step) end_at(detail::family_ending(failure, last.value), last, last_s);
-    if (how == WalkEnd::max_points) end_at({EndReason::max_points, Status::running, {}}, last, last_s);
-    return w;
-  }
+    }
 
-  // A corrected start with its tangent, its parameter component of sign `direction` (or, for
-  // a start with a preferred direction `toward`, along it).
-  std::optional<detail::GaitPoint> start_point(const GaitSystem<Walkers>& system, const Eigen::VectorXd& x0,
-                                               const Eigen::VectorXd& normal,
-                                               const Eigen::VectorXd& toward) const {
-    auto c = correct(system, x0, x0, normal, o_.continuation);
-    if (!c) return std::nullopt;
-    Eigen::VectorXd t = kernel_vector(c->second.jacobian, system.size() - 1, 1.0);
-    if (t.dot(toward) < 0.0) t = -t;
-    return detail::GaitPoint{c->first, c->second, t};
-  }
+    void end_at(const detail::Ending& e, const Point& p, double at_s) {
+      add_event(BifurcationKind::end, e, e.words(), p, at_s, 0.0);
+    }
 
-  /// Whether x lies on a family of `kind` followed already: the family's point at x's parameter,
-  /// corrected from its interpolant there (where that is within kNearFamily of x), is within
-  /// kSameFamily of x.
-  bool on_existing(FamilyKind kind, const Eigen::VectorXd& x) const {
-    const GaitSystem<Walkers> system = system_of(kind);
-    const Eigen::Index qi = x.size() - 1;
-    Eigen::VectorXd fix_q = Eigen::VectorXd::Zero(x.size());
-    fix_q(qi) = 1.0;
-    for (const Branch& b : result_.branches) {
-      if (b.kind != kind) continue;
-      for (const Eigen::VectorXd& near : detail::branch_near(b, x, kNearFamily)) {
-        const auto on = correct(system, near, x, fix_q, o_.continuation);
-        if (on && (on->first.head(qi) - x.head(qi)).cwiseAbs().maxCoeff() < kSameFamily) return true;
+    std::vector<Event> events() && { return std::move(events_); }
+
+   private:
+    double q_of(const Point& p) const { return p.x(qi_); }
+
+    // Below the touchdown height a VLO with vy <= 0 never touches down (its guard never
+    // becomes positive); rising, it does, so that is no end.
+    static double touchdown_margin(const Point& p) {
+      return p.value.z.y - p.value.settings.model.leg_length * std::sin(p.value.settings.touchdown_angle);
+    }
+
+    // The bounds of the walk, each f(point) > 0 inside: the parameter's range, y* at l0 (the
+    // stance margin), and, falling, y* at the touchdown height.
+    void check_bounds(FirstCrossing<GaitSystem<Walkers>, GaitValue, EndReason>& ends, const Point& a,
+                      const Point& b) {
+      ends.check(EndReason::range_end, q_max_ - q_of(a), q_max_ - q_of(b),
+                 [&](const Point& p) { return q_max_ - q_of(p); });
+      ends.check(EndReason::range_start, q_of(a) - q_min_, q_of(b) - q_min_,
+                 [&](const Point& p) { return q_of(p) - q_min_; });
+      const auto height = [&](const Point& p) { return height_(p); };
+      ends.check(EndReason::reaches_l0, height(a), height(b), height);
+      if (b.value.z.vy <= 0.0) {
+        ends.check(EndReason::reaches_touchdown, touchdown_margin(a), touchdown_margin(b), touchdown_margin);
       }
     }
-    return false;
+
+    bool contact_sequence_changes(const Point& b) const {
+      return b.value.stride.touchdowns != touchdowns_ || b.value.stride.takeoffs != takeoffs_;
+    }
+
+    // A period-two gait whose two VLOs coincide is a period-one gait.
+    bool meets_period_one(const Point& b) const {
+      return system_.kind == FamilyKind::period_two &&
+             std::max(std::fabs(b.value.stride.next.y - b.value.z.y),
+                      std::fabs(b.value.stride.next.vy - b.value.z.vy)) < kSameFamily;
+    }
+
+    // An asymmetric family crosses the symmetric one only at isolated branch points; a point
+    // on it is a jump onto the symmetric family.
+    bool jumps_onto_symmetric(const Point& b) const {
+      return system_.kind == FamilyKind::asymmetric && std::fabs(b.value.z.vy) < FamilyTracer::kSymmetric;
+    }
+
+    // A symmetric gait whose stride is not a fixed point of the full map (vy free).
+    bool leaves_symmetric(const Point& b) const {
+      return system_.kind == FamilyKind::symmetric &&
+             b.value.fixed_point_residual.cwiseAbs().maxCoeff() > 1e3 * c_.tolerance;
+    }
+
+    static auto determinant(BifurcationKind k) {
+      return [k](const Point& p) { return determinant_test(k, p.value.map_jacobian); };
+    }
+
+    // The symmetric family's branch-point factor, its normal oriented by the tangent (y, q).
+    static double symmetric_branch(const Point& p) {
+      Eigen::VectorXd normal(2);
+      normal << -p.tangent(1), p.tangent(0);
+      return symmetric_branch_test(p.value, symmetric_normal(p.value, normal));
+    }
+
+    // Sign changes of the test functions on the step, each located, those before `limit_s` kept.
+    void locate_bifurcations(const Point& a, const Point& b, double step, double s, double limit_s) {
+      // A fold is located on det(J - I), which changes sign there with the tangent's parameter
+      // component (for the symmetric family through its factor n_y).
+      const bool turned = (a.tangent(qi_) > 0.0) != (b.tangent(qi_) > 0.0);
+      if (turned)
+        locate(BifurcationKind::fold, determinant(BifurcationKind::fold),
+               "a real eigenvalue through +1; the family turns back", a, b, step, s, limit_s);
+      if (system_.kind == FamilyKind::symmetric) {
+        locate(BifurcationKind::branch_point, symmetric_branch,
+               "a real eigenvalue through +1 without a turn: asymmetric gaits cross the symmetric family", a,
+               b, step, s, limit_s);
+      } else if (!turned) {
+        locate(BifurcationKind::branch_point, determinant(BifurcationKind::branch_point),
+               "a real eigenvalue through +1 without a turn: another family crosses this one", a, b, step, s,
+               limit_s);
+      }
+      locate(BifurcationKind::flip, determinant(BifurcationKind::flip),
+             "a real eigenvalue through -1: a period-two family is born", a, b, step, s, limit_s);
+      locate(BifurcationKind::neimark_sacker, determinant(BifurcationKind::neimark_sacker),
+             "a complex pair through the unit circle", a, b, step, s, limit_s);
+    }
+
+    template <class F>
+    void locate(BifurcationKind k, F f, const char* words, const Point& a, const Point& b, double step,
+                double s, double limit_s) {
+      const double fa = f(a);
+      const double fb = f(b);
+      if ((fa > 0.0) == (fb > 0.0) || fa == 0.0) return;
+      auto p = locate_along(system_, a, step, fa, fb, f, c_);
+      if (!p) return;
+      const double at_s = s + a.tangent.dot(p->x - a.x);
+      if (at_s > limit_s) return;
+      const Eigen::Matrix2d& j = p->value.map_jacobian;
+      if (k == BifurcationKind::neimark_sacker && !complex_pair(j)) return; // a neutral saddle
+      // A sign change that is not a zero of the determinant is a test function's jump where
+      // the map's derivatives are no longer resolved (at a family's singular end).
+      if (std::fabs(determinant_test(k, j)) > 1e-6 * (1.0 + j.norm())) return;
+      add_event(k, {}, words, *p, at_s, determinant_test(k, j));
+    }
+
+    void add_event(BifurcationKind k, const detail::Ending& e, const std::string& words, const Point& p,
+                   double at_s, double value) {
+      Bifurcation b{k, e.end, e.status, words, system_.kind, -1, sample_of(p.value, at_s), value};
+      events_.push_back({b, LocatedPoint{p.x, p.tangent}});
+    }
+
+    const GaitSystem<Walkers>& system_;
+    const ContinuationOptions& c_;
+    Eigen::Index qi_;
+    double q_min_;
+    double q_max_;
+    int touchdowns_;
+    int takeoffs_;
+    Remembered<GaitValue, StanceMargin> height_;
+    std::vector<Event> events_;
+  };
+
+  // One walk from `start` in its direction, its end located.
+  FamilyWalk walk(const GaitSystem<Walkers>& system, const Point& start) const {
+    ContinuationOptions c = o_.continuation;
+    c.max_points = o_.max_points;
+    StepJudge judge(system, o_, c, start);
+    Walk<GaitValue> w = walk_along(system, start, c, kGaitCloseness, std::ref(judge));
+    const Point& last = w.points.empty() ? start : w.points.back();
+    if (w.end == WalkEnd::min_step)
+      judge.end_at(detail::family_ending(w.failure, last.value), last, w.length());
+    if (w.end == WalkEnd::max_points)
+      judge.end_at({EndReason::max_points, Status::running, {}}, last, w.length());
+    if (w.end == WalkEnd::closed) judge.end_at({EndReason::closes, Status::running, {}}, last, w.length());
+    return {std::move(w), std::move(judge).events()};
   }
 
-  // Appends a branch made of the walk backward (reversed), the start, and the walk forward.
-  int add_branch(FamilyKind kind, int parent, const detail::GaitPoint& start, Walk backward, Walk forward) {
+  // A corrected start with its tangent along `toward`.
+  std::optional<Point> start_on(const GaitSystem<Walkers>& system, const Eigen::VectorXd& x0,
+                                const Eigen::VectorXd& normal, const Eigen::VectorXd& toward) const {
+    std::optional<Point> p = start_point(system, x0, normal, system.size() - 1, o_.continuation);
+    if (p && p->tangent.dot(toward) < 0.0) p->tangent = -p->tangent;
+    return p;
+  }
+
+  /// Whether x lies on a family of `kind` followed already (SampledCurve::contains).
+  bool on_existing(FamilyKind kind, const Eigen::VectorXd& x) const {
+    const GaitSystem<Walkers> system = system_of(kind);
+    return std::any_of(result_.branches.begin(), result_.branches.end(), [&](const Branch& b) {
+      return b.kind == kind && b.contains(system, x, x.size() - 1, kGaitCloseness, o_.continuation);
+    });
+  }
+
+  // Appends the branch followed both ways from `start` (curve_order), with its events.
+  int add_branch(FamilyKind kind, int parent, const Point& start, FamilyWalk backward, FamilyWalk forward) {
     Branch branch;
     branch.kind = kind;
     branch.parameter = o_.parameter;
     branch.parent = parent;
     const int index = static_cast<int>(result_.branches.size());
-    const double offset = backward.arclength.empty() ? 0.0 : backward.arclength.back();
-    const auto add = [&](const detail::GaitPoint& p, double s, double orient) {
-      branch.points.push_back(sample_of(p.value, s));
-      branch.x.push_back(p.x);
-      branch.tangents.push_back(orient * p.tangent);
-    };
-    for (std::size_t i = backward.points.size(); i-- > 0;)
-      add(backward.points[i], offset - backward.arclength[i], -1.0);
-    add(start, offset, 1.0);
-    for (std::size_t i = 0; i < forward.points.size(); ++i)
-      add(forward.points[i], offset + forward.arclength[i], 1.0);
-    const auto record = [&](Walk& w, double sign) {
+    const double offset = in_curve_order(start, backward.curve, forward.curve,
+                                         [&](const Point& p, double s, double orientation) {
+                                           branch.points.push_back(sample_of(p.value, s));
+                                           branch.add(p, orientation);
+                                         });
+    const auto record = [&](FamilyWalk& w, double sign) {
       for (auto& [b, at] : w.events) {
         b.branch = index;
         b.at.arclength = offset + sign * b.at.arclength;
@@ -561,15 +573,12 @@ class FamilyTracer {
 
   int follow_both_ways(const GaitSystem<Walkers>& system, const Eigen::VectorXd& x0, int parent) {
     if (on_existing(system.kind, x0)) return -1;
-    const Eigen::Index qi = system.size() - 1;
     Eigen::VectorXd fix_q = Eigen::VectorXd::Zero(system.size());
-    fix_q(qi) = 1.0;
-    auto start = start_point(system, x0, fix_q, fix_q);
+    fix_q(system.size() - 1) = 1.0;
+    auto start = start_on(system, x0, fix_q, fix_q);
     if (!start) return -1;
-    Walk forward = walk(system, *start);
-    detail::GaitPoint reversed = *start;
-    reversed.tangent = -reversed.tangent;
-    Walk backward = walk(system, reversed);
+    auto [backward, forward] =
+        slipwalk::follow_both_ways(*start, [&](const Point& p) { return walk(system, p); });
     return add_branch(system.kind, parent, *start, std::move(backward), std::move(forward));
   }
 
@@ -579,27 +588,25 @@ class FamilyTracer {
         detail::convert_unknowns(at.x, FamilyKind::symmetric, FamilyKind::asymmetric);
     Eigen::VectorXd e_vy = Eigen::VectorXd::Zero(3);
     e_vy(1) = 1.0;
-    std::array<std::optional<detail::GaitPoint>, 2> halves;
+    std::array<std::optional<Point>, 2> halves;
     for (int side = 0; side < 2; ++side) {
       const double sign = side == 0 ? 1.0 : -1.0;
       Eigen::VectorXd x0 = x_bp;
       x0(1) = sign * o_.branch_offset;
-      halves[side] = start_point(system, x0, e_vy, sign * e_vy);
+      halves[side] = start_on(system, x0, e_vy, sign * e_vy);
       if (!halves[side] || on_existing(FamilyKind::asymmetric, halves[side]->x)) return;
     }
     // The crossing itself, as the asymmetric system's point between the halves.
     auto c = correct(system, x_bp, x_bp, halves[0]->tangent, o_.continuation);
     if (!c) return;
-    const detail::GaitPoint middle{c->first, c->second, halves[0]->tangent};
-    Walk forward = walk(system, *halves[0]);
-    Walk backward = walk(system, *halves[1]);
+    const Point middle{c->first, c->second, halves[0]->tangent};
+    FamilyWalk forward = walk(system, *halves[0]);
+    FamilyWalk backward = walk(system, *halves[1]);
     // Each half starts branch_offset away from the crossing: put the half's start first.
-    const auto prepend = [&](Walk& w, const detail::GaitPoint& p) {
+    const auto prepend = [&](FamilyWalk& w, const Point& p) {
       const double d = (p.x - middle.x).norm();
-      for (double& s : w.arclength) s += d;
       for (auto& e : w.events) e.first.at.arclength += d;
-      w.points.insert(w.points.begin(), p);
-      w.arclength.insert(w.arclength.begin(), d);
+      w.curve.prepend(p, d);
     };
     prepend(forward, *halves[0]);
     prepend(backward, *halves[1]);
@@ -619,14 +626,14 @@ class FamilyTracer {
     n -= n.dot(t_f) * t_f;
     n.normalize();
     const Eigen::VectorXd x0 = x_f + o_.flip_offset * n;
-    auto start = start_point(system, x0, n, n);
+    auto start = start_on(system, x0, n, n);
     if (!start || on_existing(FamilyKind::period_two, start->x)) return;
     // Also its other VLO: the orbit's second point lies on the family too.
     Eigen::VectorXd other = start->x;
     other(0) = start->value.stride.next.y;
     other(1) = start->value.stride.next.vy;
     if (on_existing(FamilyKind::period_two, other)) return;
-    add_branch(FamilyKind::period_two, parent, *start, Walk{}, walk(system, *start));
+    add_branch(FamilyKind::period_two, parent, *start, FamilyWalk{}, walk(system, *start));
   }
 
   WalkSettings settings_;

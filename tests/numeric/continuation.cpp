@@ -1,7 +1,7 @@
 // Continuation of gait families: the defining identities at the bifurcations it locates
 // (det(J - I) = 0 at folds and branch points, det(J + I) = 0 at flips, P(P(z)) = z off
 // P(z) = z on period-two families), their independence of the continuation's step, and the
-// asymmetric family born at the symmetric family's branch point (issue 15's example).
+// asymmetric family born at the symmetric family's branch point at 816 J and 12 kN/m.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
