@@ -105,3 +105,11 @@ option(SLIPWALK_FUZZ "Build the libFuzzer targets (clang; see tests/fuzz/CMakeLi
 if(SLIPWALK_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# The documentation (tests/docs/check_docs.py): each output README.md and docs/ show against what
+# its command prints in this build, and each repository path they name. Label docs: the sanitizer
+# and clang stages leave them out (their outputs are the default build's).
+add_test(NAME "docs: shown outputs"
+         COMMAND ${SLIPWALK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py outputs --build ${PROJECT_BINARY_DIR})
+add_test(NAME "docs: paths" COMMAND ${SLIPWALK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py paths)
+set_tests_properties("docs: shown outputs" "docs: paths" PROPERTIES LABELS docs)

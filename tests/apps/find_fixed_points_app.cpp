@@ -49,8 +49,9 @@ TEST_CASE("find_fixed_points point mode prints JSON with the eigenvalues", "[app
   CHECK(r.out.find("\"stable\": true") != std::string::npos);
 }
 
-TEST_CASE("find_fixed_points point mode at issue 15's branch point: each gait once, flagged near it",
-          "[app][fixed_points][branch_point]") {
+TEST_CASE(
+    "find_fixed_points point mode at the branch point at 816 J, 12 kN/m: each gait once, flagged near it",
+    "[app][fixed_points][branch_point]") {
   // 3.3e-7 rad past the branch point at 816 J, 12 kN/m (tests/numeric/continuation.cpp): a far
   // symmetric gait, and the symmetric and asymmetric gaits of the crossing (it reported 27).
   const ScratchDir dir;

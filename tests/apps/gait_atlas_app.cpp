@@ -1,4 +1,4 @@
-// gait_atlas as a user runs it: issue 9's families example as JSON, a small region to a file
+// gait_atlas as a user runs it: the families at 839 J, alpha 1.15 as JSON, a small region to a file
 // with the groups xarray opens, and bad input refused in one line with a non-zero exit and no
 // file touched.
 #include <catch2/catch.hpp>
@@ -25,7 +25,7 @@ int count(const std::string& text, const std::string& what) {
 
 } // namespace
 
-TEST_CASE("gait_atlas families as JSON: issue 9's example at 839 J, alpha 1.15", "[app][gait_atlas]") {
+TEST_CASE("gait_atlas families as JSON: the families at 839 J, alpha 1.15", "[app][gait_atlas]") {
   const Run r = run(kGaitAtlas + " --energy 839 --alpha 1.15 --vary alpha --json -q");
   INFO(r.err);
   REQUIRE(r.exit_code == 0);

@@ -218,7 +218,7 @@ class FixedPointPlots(PlotCase):
 
 
 class AtlasPlots(PlotCase):
-    """The atlas figures of files gait_atlas writes: issue 9's families at 839 J, and a small region."""
+    """The atlas figures of files gait_atlas writes: the families at 839 J, and a small region."""
 
     @classmethod
     def setUpClass(cls):
