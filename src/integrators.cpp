@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include <slipwalk/limits.hpp>
 
@@ -66,15 +67,19 @@ std::string validate_difference_step(const Integrator& integrator, double map_dt
 }
 
 std::string describe(const Integrator& integrator, double dt) {
-  char text[96];
-  if (integrator.name == "cvode") {
-    const CvodeOptions& o = integrator.cvode;
-    const int n =
-        std::snprintf(text, sizeof text, "cvode rtol %g atol %g", o.relative_tolerance, o.absolute_tolerance);
-    if (o.max_step > 0.0) std::snprintf(text + n, sizeof text - n, " max step %g s", o.max_step);
-  } else {
-    std::snprintf(text, sizeof text, "%s dt %g s", integrator.name.c_str(), dt);
-  }
+  // %g, with as many more digits as it takes to read back the same double: a journal's
+  // identity holds this text, and 1e-06 and 1.000004e-06 must differ in it.
+  const auto number = [](double v) {
+    char text[32];
+    for (int digits = 6;; ++digits) {
+      std::snprintf(text, sizeof text, "%.*g", digits, v);
+      if (digits == 17 || std::strtod(text, nullptr) == v) return std::string(text);
+    }
+  };
+  if (integrator.name != "cvode") return integrator.name + " dt " + number(dt) + " s";
+  const CvodeOptions& o = integrator.cvode;
+  std::string text = "cvode rtol " + number(o.relative_tolerance) + " atol " + number(o.absolute_tolerance);
+  if (o.max_step > 0.0) text += " max step " + number(o.max_step) + " s";
   return text;
 }
 

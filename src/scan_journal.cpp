@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <sstream>
 
@@ -77,6 +78,102 @@ std::string first_difference(const std::string& journal, const std::string& here
   }
 }
 
+// Opens `path` with `flags` (O_RDWR and any of O_CREAT, O_NOFOLLOW...) and takes an advisory
+// write lock (fcntl, the whole file) on it for as long as the descriptor is open: a file one
+// run writes over its whole life, such as a scan's journal, that a second run must not touch.
+// Throws Error naming the holder's process if another holds it, or if the file cannot be
+// opened. POSIX locks belong to the process, and closing any descriptor of the file releases
+// them: the holder keeps this one descriptor of it and opens the file no other way.
+int open_locked(const std::string& path, int flags) {
+  const std::string shown = excerpt(path, 200);
+  for (;;) {
+    const int fd = ::open(path.c_str(), flags | O_CLOEXEC, 0666);
+    if (fd < 0) throw Error("cannot open " + shown + ": " + std::strerror(errno));
+    struct flock lock {};
+    lock.l_type = F_WRLCK;
+    lock.l_whence = SEEK_SET;
+    if (::fcntl(fd, F_SETLK, &lock) != 0) {
+      const int error = errno;
+      struct flock holder {};
+      holder.l_type = F_WRLCK;
+      holder.l_whence = SEEK_SET;
+      const bool known = ::fcntl(fd, F_GETLK, &holder) == 0 && holder.l_type != F_UNLCK;
+      ::close(fd);
+      if (error != EACCES && error != EAGAIN) {
+        throw Error("cannot lock " + shown + ": " + std::strerror(error));
+      }
+      throw Error(shown + " is in use by another run (process " +
+                  (known ? std::to_string(holder.l_pid) : std::string("unknown")) +
+                  "); wait for it to end or choose another output");
+    }
+    // The holder may have removed the file (its run done) between our open and our lock: the
+    // lock is then on a file no one else will see, and the name is opened again.
+    struct stat opened {};
+    struct stat named {};
+    if (::fstat(fd, &opened) == 0 && ::stat(path.c_str(), &named) == 0 && opened.st_dev == named.st_dev &&
+        opened.st_ino == named.st_ino) {
+      return fd;
+    }
+    ::close(fd);
+  }
+}
+
+// A problem, in one line, with results `r` that no run of `spec` makes, or "": what the journal
+// checks of a record before it counts or writes it.
+// Each configuration's start is its own (VLO 0 is the start the grid gives its index, which
+// exposes results filed under another index), its statuses are outcomes of finished runs, its
+// strides and survived touchdowns lie within the scan's and agree with its statuses (all
+// strides for ok; the survival test for ok only), and what its runs measured is finite.
+std::string check_results(const ScanSpec& spec, const ScanResults& r) {
+  const auto known = [](Status s) {
+    return std::find(kFileStatuses.begin(), kFileStatuses.end(), s) != kFileStatuses.end();
+  };
+  for (std::int64_t i = 0; i < r.size; ++i) {
+    const std::int64_t n = r.first + i;
+    const auto problem = [n](const std::string& what) {
+      return "configuration " + std::to_string(n) + " has " + what;
+    };
+    const Status status = r.status[i];
+    const Status survival = r.survival_status[i];
+    const int strides = r.strides_completed[i];
+    const int survived = r.steps_survived[i];
+    if (!known(status) || !known(survival)) return problem("a status outside its enumeration");
+    if (status == Status::not_run) {
+      if (strides != 0 || survived != -1 || survival != Status::not_run) return problem("results but no run");
+      continue;
+    }
+    if (strides < 0 || strides > spec.strides || (status == Status::ok) != (strides == spec.strides)) {
+      return problem(std::to_string(strides) + " strides of " + std::to_string(spec.strides) +
+                     " with status " + std::string(status_name(status)));
+    }
+    if (status == Status::ok && spec.survival_steps > 0) {
+      if (survived < 0 || survived > spec.survival_steps || survival == Status::not_run) {
+        return problem(std::to_string(survived) + " touchdowns survived of a test to " +
+                       std::to_string(spec.survival_steps));
+      }
+    } else if (survived != -1 || survival != Status::not_run) {
+      return problem("a survival test it does not get");
+    }
+    const detail::Configuration c = detail::configuration(spec, n);
+    const std::int64_t vlo = i * (r.strides + 1);
+    if (r.y_vlo[vlo] != c.start.y || r.vy_vlo[vlo] != c.start.vy || r.t_vlo[vlo] != 0.0) {
+      return problem("a start other than its own (the results of another configuration?)");
+    }
+    for (int k = 1; k <= strides; ++k) {
+      if (!std::isfinite(r.y_vlo[vlo + k]) || !std::isfinite(r.vy_vlo[vlo + k]) ||
+          !std::isfinite(r.t_vlo[vlo + k]) || !std::isfinite(r.step_length[i * r.strides + k - 1])) {
+        return problem("a VLO that is not finite");
+      }
+    }
+    if (!(r.t_end[i] >= 0.0) || !std::isfinite(r.t_end[i]) || r.integration_steps[i] < 0 ||
+        (status != Status::invalid_energy &&
+         !(r.energy_error[i] >= 0.0 && std::isfinite(r.energy_error[i])))) {
+      return problem("an end time, energy error or step count out of range");
+    }
+  }
+  return {};
+}
+
 } // namespace
 
 std::uint64_t fnv1a(const void* data, std::size_t size, std::uint64_t h) {
@@ -126,7 +223,7 @@ bool is_scan_journal(const std::string& path) {
 ScanJournal::ScanJournal(std::string path, int fd, const ScanSpec& spec, std::int64_t chunk_size)
     : path_(std::move(path)),
       fd_(fd),
-      strides_(spec.strides),
+      spec_(spec),
       chunking_{spec.grid.size(), chunk_size},
       offsets_(std::size_t(chunking_.count()), -1),
       last_sync_ns_(now_ns()) {}
@@ -134,7 +231,7 @@ ScanJournal::ScanJournal(std::string path, int fd, const ScanSpec& spec, std::in
 ScanJournal::ScanJournal(ScanJournal&& o) noexcept
     : path_(std::move(o.path_)),
       fd_(o.fd_),
-      strides_(o.strides_),
+      spec_(std::move(o.spec_)),
       chunking_(o.chunking_),
       offsets_(std::move(o.offsets_)),
       chunks_done_(o.chunks_done_),
@@ -149,9 +246,10 @@ ScanJournal::~ScanJournal() {
 
 ScanJournal ScanJournal::create(const std::string& path, const std::string& identity, const ScanSpec& spec,
                                 std::int64_t chunk_size) {
-  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0666);
-  if (fd < 0) throw Error("cannot create " + path + ": " + std::strerror(errno));
+  // Truncated only once locked: a journal another run holds is refused whole.
+  const int fd = open_locked(path, O_RDWR | O_CREAT | O_NOFOLLOW);
   ScanJournal j(path, fd, spec, chunk_size);
+  if (::ftruncate(fd, 0) != 0) throw Error("cannot truncate " + path + ": " + std::strerror(errno));
   std::string header(kMagic, kMagicSize);
   put(header, identity.size());
   header += identity;
@@ -163,8 +261,7 @@ ScanJournal ScanJournal::create(const std::string& path, const std::string& iden
 
 ScanJournal ScanJournal::open(const std::string& path, const std::string& identity, const ScanSpec& spec,
                               std::int64_t chunk_size) {
-  const int fd = ::open(path.c_str(), O_RDWR | O_NONBLOCK | O_NOFOLLOW | O_CLOEXEC);
-  if (fd < 0) throw Error("cannot open " + path + ": " + std::strerror(errno));
+  const int fd = open_locked(path, O_RDWR | O_NONBLOCK | O_NOFOLLOW);
   ScanJournal j(path, fd, spec, chunk_size);
   struct stat info {};
   if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) throw Error(path + " is not a regular file");
@@ -190,31 +287,53 @@ ScanJournal ScanJournal::open(const std::string& path, const std::string& identi
   return j;
 }
 
+std::string ScanJournal::chunk_name(std::int64_t chunk) const {
+  return path_ + ": the record of chunk " + std::to_string(chunk);
+}
+
+bool ScanJournal::read_record(std::uint64_t at, std::uint64_t& chunk, std::vector<char>& payload) const {
+  char tag[8];
+  std::uint64_t bytes = 0;
+  if (!read_at(fd_, at, tag, 8) || std::memcmp(tag, kRecordTag, 8) != 0 || !read_at(fd_, at + 8, &chunk, 8) ||
+      !read_at(fd_, at + 16, &bytes, 8) || chunk >= std::uint64_t(chunking_.count()) ||
+      bytes != record_bytes(spec_.strides) *
+                   std::uint64_t(chunking_.end(std::int64_t(chunk)) - chunking_.begin(std::int64_t(chunk)))) {
+    return false;
+  }
+  payload.resize(bytes);
+  std::uint64_t checksum = 0;
+  return read_at(fd_, at + 24, payload.data(), bytes) && read_at(fd_, at + 24 + bytes, &checksum, 8) &&
+         checksum == fnv1a(payload.data(), bytes, fnv1a(&chunk, 8));
+}
+
+void ScanJournal::set_checked(std::int64_t chunk, const std::vector<char>& payload, ScanResults& r) const {
+  std::string problem = set_from_result_bytes(r, payload.data(), payload.size())
+                            ? check_results(spec_, r)
+                            : std::string("a status outside its enumeration");
+  if (!problem.empty()) {
+    throw Error(chunk_name(chunk) + " is not a result of this scan (" + problem +
+                "); remove the journal or run with --overwrite");
+  }
+}
+
 void ScanJournal::scan_records(std::uint64_t at) {
-  const std::size_t per = record_bytes(strides_);
-  for (;;) {
-    char tag[8];
-    std::uint64_t chunk = 0;
-    std::uint64_t bytes = 0;
-    if (!read_at(fd_, at, tag, 8) || std::memcmp(tag, kRecordTag, 8) != 0 ||
-        !read_at(fd_, at + 8, &chunk, 8) || !read_at(fd_, at + 16, &bytes, 8) ||
-        chunk >= std::uint64_t(chunking_.count()) ||
-        bytes !=
-            per * std::uint64_t(chunking_.end(std::int64_t(chunk)) - chunking_.begin(std::int64_t(chunk)))) {
-      break;
+  std::uint64_t chunk = 0;
+  std::vector<char> payload;
+  // Every record is checked before anything is computed or written: a record whose checksum
+  // holds was written whole, so values it holds that no run makes, or a chunk twice, are not a
+  // torn write but a journal that something else wrote into.
+  while (read_record(at, chunk, payload)) {
+    const std::int64_t c = std::int64_t(chunk);
+    if (offsets_[chunk] >= 0) {
+      throw Error(path_ + " holds two records of chunk " + std::to_string(c) +
+                  "; remove the journal or run with --overwrite");
     }
-    std::vector<char> payload(bytes);
-    std::uint64_t checksum = 0;
-    if (!read_at(fd_, at + 24, payload.data(), bytes) || !read_at(fd_, at + 24 + bytes, &checksum, 8) ||
-        checksum != fnv1a(payload.data(), bytes, fnv1a(&chunk, 8))) {
-      break;
-    }
-    if (offsets_[chunk] < 0) {
-      offsets_[chunk] = std::int64_t(at + 24);
-      ++chunks_done_;
-      configurations_done_ += chunking_.end(std::int64_t(chunk)) - chunking_.begin(std::int64_t(chunk));
-    }
-    at += 24 + bytes + 8;
+    ScanResults r(spec_, chunking_.begin(c), chunking_.end(c) - chunking_.begin(c));
+    set_checked(c, payload, r);
+    offsets_[chunk] = std::int64_t(at);
+    ++chunks_done_;
+    configurations_done_ += r.size;
+    at += 24 + payload.size() + 8;
   }
   // What follows the last whole record is a write cut short: appends go on from there.
   if (::ftruncate(fd_, static_cast<off_t>(at)) != 0 || ::lseek(fd_, static_cast<off_t>(at), SEEK_SET) < 0) {
@@ -226,14 +345,14 @@ void ScanJournal::append(std::int64_t chunk, const ScanResults& r) {
   const std::uint64_t index = std::uint64_t(chunk);
   std::string record(kRecordTag, 8);
   put(record, index);
-  const std::size_t bytes = record_bytes(strides_) * std::size_t(r.size);
+  const std::size_t bytes = record_bytes(spec_.strides) * std::size_t(r.size);
   put(record, bytes);
   const std::size_t payload_at = record.size();
   append_result_bytes(r, record);
   put(record, fnv1a(record.data() + payload_at, bytes, fnv1a(&index, 8)));
   const off_t at = ::lseek(fd_, 0, SEEK_END);
   write_all(fd_, record, path_);
-  offsets_[chunk] = std::int64_t(at) + std::int64_t(payload_at);
+  offsets_[chunk] = std::int64_t(at);
   ++chunks_done_;
   configurations_done_ += r.size;
   if (now_ns() - last_sync_ns_ > kSyncNs) sync();
@@ -245,13 +364,13 @@ void ScanJournal::sync() {
 }
 
 void ScanJournal::read(std::int64_t chunk, ScanResults& r) const {
-  std::vector<char> payload(record_bytes(strides_) * std::size_t(r.size));
-  if (!read_at(fd_, std::uint64_t(offsets_[chunk]), payload.data(), payload.size())) {
-    throw Error("cannot read " + path_ + " (changed meanwhile?)");
+  // Read again as at the opening, in case the file changed since.
+  std::uint64_t index = 0;
+  std::vector<char> payload;
+  if (!read_record(std::uint64_t(offsets_[chunk]), index, payload) || index != std::uint64_t(chunk)) {
+    throw Error(chunk_name(chunk) + " is no longer whole where it was written (the file changed meanwhile)");
   }
-  if (!set_from_result_bytes(r, payload.data(), payload.size())) {
-    throw Error(path_ + ": chunk " + std::to_string(chunk) + " holds a status outside its enumeration");
-  }
+  set_checked(chunk, payload, r);
 }
 
 } // namespace slipwalk

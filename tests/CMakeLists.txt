@@ -50,8 +50,9 @@ foreach(test app_tests full_disk_tests)
   add_dependencies(${test} scan_grid find_fixed_points walk compare_scans)
 endforeach()
 
-# scan_grid at scale: streaming, resume after SIGKILL and SIGTERM, any parameter as an axis.
-slipwalk_test(scale_tests SOURCES apps/scan_scale_app.cpp)
+# scan_grid at scale: streaming, resume after SIGKILL and SIGTERM, any parameter as an axis; its
+# journal against a second run and forged records.
+slipwalk_test(scale_tests SOURCES apps/scan_scale_app.cpp apps/scan_journal_app.cpp)
 target_compile_definitions(scale_tests PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE:scan_grid>"
                                                SLIPWALK_FIND_FIXED_POINTS="$<TARGET_FILE:find_fixed_points>"
                                                SLIPWALK_PYTHON="${SLIPWALK_PYTHON}"

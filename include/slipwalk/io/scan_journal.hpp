@@ -10,11 +10,18 @@
 /// each the tag `SWCHUNK1`, the chunk's index (u64), the payload's length (u64), the payload
 /// (kResultFields' arrays of the chunk's configurations, in that order) and the FNV-1a checksum
 /// of index and payload (u64). A record cut short or failing its checksum (a write a SIGKILL
-/// interrupted) ends the journal: it and anything after it are dropped when it is opened.
+/// interrupted) ends the journal: it and anything after it are dropped when it is opened. A
+/// whole record is checked again when it is read for the file, and its values at both times
+/// against the scan: one that no run of the scan makes, or a second record of a
+/// chunk, refuses the journal, which only something other than its run can have written.
 ///
 /// The identity is all a result depends on: the program's version and git revision, the
-/// integrator, the chunk size and the scan's configuration (TOML). A journal is continued only by
-/// a run of the same identity.
+/// integrator, the chunk size and the scan's configuration (TOML), every number in it written so
+/// that it reads back exactly. A journal is continued only by a run of the same identity.
+///
+/// One run at a time owns a journal: it holds an advisory lock (fcntl) on it from its
+/// creation or opening to the end of the run, and a second run on it, to resume it or to start
+/// over, is refused naming the first one's process.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -58,11 +65,12 @@ bool is_scan_journal(const std::string& path);
 
 class ScanJournal {
  public:
-  /// Creates a journal at `path` for `identity`, replacing any file there.
+  /// Creates a journal at `path` for `identity`, replacing any file there that no other run holds.
   static ScanJournal create(const std::string& path, const std::string& identity, const ScanSpec& spec,
                             std::int64_t chunk_size);
   /// Opens the journal at `path` to continue it, dropping a torn tail; throws Error if it is not
-  /// a journal, or one of another identity (naming the first line that differs).
+  /// a journal, one another run holds, one of another identity (naming the first line that
+  /// differs), or one holding a record that is not a result of this scan.
   static ScanJournal open(const std::string& path, const std::string& identity, const ScanSpec& spec,
                           std::int64_t chunk_size);
 
@@ -80,18 +88,24 @@ class ScanJournal {
   void append(std::int64_t chunk, const ScanResults& r);
   /// Syncs what was appended to disk.
   void sync();
-  /// Reads the results of the completed chunk `chunk` into `r` (constructed for that chunk).
+  /// Reads the results of the completed chunk `chunk` into `r` (constructed for that chunk);
+  /// throws Error if its record changed since the opening or holds what no run makes.
   void read(std::int64_t chunk, ScanResults& r) const;
 
  private:
   ScanJournal(std::string path, int fd, const ScanSpec& spec, std::int64_t chunk_size);
   void scan_records(std::uint64_t from);
+  /// Reads the record at `at`: false unless its tag, index, length and checksum are whole.
+  bool read_record(std::uint64_t at, std::uint64_t& chunk, std::vector<char>& payload) const;
+  /// Sets `r` from a record's payload; throws Error unless its values are a result of the scan.
+  void set_checked(std::int64_t chunk, const std::vector<char>& payload, ScanResults& r) const;
+  std::string chunk_name(std::int64_t chunk) const;
 
   std::string path_;
   int fd_;
-  int strides_;
+  ScanSpec spec_;
   Chunking chunking_;
-  std::vector<std::int64_t> offsets_; ///< of each chunk's payload in the file, -1 if not done
+  std::vector<std::int64_t> offsets_; ///< of each chunk's record in the file, -1 if not done
   std::int64_t chunks_done_ = 0;
   std::int64_t configurations_done_ = 0;
   std::int64_t last_sync_ns_ = 0;
