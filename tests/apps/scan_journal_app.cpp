@@ -91,7 +91,7 @@ TEST_CASE(
   std::string common;
   for (std::size_t i = 1; i + 2 < args.size(); ++i) common += " " + args[i];
   const std::string holder = "process " + std::to_string(first);
-  for (const std::string& second : {" --overwrite --mass 81", " --resume", " --overwrite"}) {
+  for (const char* second : {" --overwrite --mass 81", " --resume", " --overwrite"}) {
     const Run r = run(kScanGrid + common + second + " -o " + out);
     INFO(second << " -> exit " << r.exit_code << ", stderr: " << r.err);
     CHECK(r.exit_code == 1);
