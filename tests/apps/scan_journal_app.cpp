@@ -78,6 +78,8 @@ TEST_CASE(
     std::vector<char*> argv;
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, STDOUT_FILENO);
     execv(argv[0], argv.data());
     _exit(127);
   }
