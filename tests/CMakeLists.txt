@@ -4,16 +4,26 @@ include(Catch)
 add_library(slipwalk_catch_main OBJECT main.cpp)
 target_link_libraries(slipwalk_catch_main PUBLIC Catch2::Catch2)
 
-# One executable per folder; every TEST_CASE becomes a ctest test named after it.
+# One executable per folder; every TEST_CASE becomes a ctest test named after it. HEAVY: some of
+# its tests carry the Catch tag [heavy] (minutes under the sanitizers, seconds in Release): they
+# are listed on their own with the ctest label heavy, which the sanitizer stage leaves out.
 function(slipwalk_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;PROPERTIES" ${ARGN})
+  cmake_parse_arguments(ARG "HEAVY" "" "SOURCES;LIBRARIES;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:slipwalk_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 slipwalk::core ${ARG_LIBRARIES})
   slipwalk_target_flags(${name})
+  set(properties "")
   if(ARG_PROPERTIES)
-    catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES ${ARG_PROPERTIES})
+    set(properties PROPERTIES ${ARG_PROPERTIES})
+  endif()
+  if(ARG_HEAVY)
+    if("LABELS" IN_LIST ARG_PROPERTIES)
+      message(FATAL_ERROR "slipwalk_test(${name}): HEAVY sets the labels of its heavy tests")
+    endif()
+    catch_discover_tests(${name} TEST_PREFIX "${name}: " TEST_SPEC "[heavy]" PROPERTIES ${ARG_PROPERTIES} LABELS heavy)
+    catch_discover_tests(${name} TEST_PREFIX "${name}: " TEST_SPEC "~[heavy]" ${properties})
   else()
-    catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+    catch_discover_tests(${name} TEST_PREFIX "${name}: " ${properties})
   endif()
 endfunction()
 
@@ -21,10 +31,10 @@ slipwalk_test(unit_tests SOURCES unit/grid.cpp unit/model.cpp unit/guards.cpp un
                            unit/config.cpp unit/trajectory.cpp unit/scan_compare.cpp unit/files.cpp
                            unit/input_files.cpp LIBRARIES slipwalk_h5)
 slipwalk_test(numeric_tests SOURCES numeric/rk4_order.cpp numeric/event_location.cpp numeric/energy.cpp
-                             numeric/stride_map.cpp numeric/continuity.cpp numeric/variational.cpp)
+                             numeric/stride_map.cpp numeric/continuity.cpp numeric/variational.cpp HEAVY)
 
 # Continuation of gait families and their bifurcations (the gait atlas).
-slipwalk_test(continuation_tests SOURCES numeric/continuation.cpp)
+slipwalk_test(continuation_tests SOURCES numeric/continuation.cpp HEAVY)
 # The curve-following layer alone, on analytic curves: fast enough for the sanitizer stage.
 slipwalk_test(curve_tests SOURCES numeric/curves.cpp)
 slipwalk_test(gait_atlas_app_tests SOURCES apps/gait_atlas_app.cpp LIBRARIES slipwalk_h5)

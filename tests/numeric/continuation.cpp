@@ -467,7 +467,7 @@ TEST_CASE("Every point of a Neimark-Sacker curve in (alpha, E) satisfies its def
 TEST_CASE(
     "A fold curve in (alpha, E) that runs into a tangential touchdown ends there, through the second fold; "
     "the touchdown's curve goes on to a Neimark-Sacker point",
-    "[numeric][continuation][curves]") {
+    "[numeric][continuation][curves][heavy]") {
   // The fold at 810 J near alpha = 1.2777 has a curve that turns in energy near 802 J and comes
   // back to 810 J at the family's second fold near alpha = 1.3034, beside the family's end where
   // its touchdown becomes tangential. Towards that end the test function varies over ever
@@ -562,7 +562,7 @@ TEST_CASE(
 }
 
 TEST_CASE("A Neimark-Sacker curve ends where its pair turns real at +1 and the branch point's curve goes on",
-          "[numeric][continuation][curves]") {
+          "[numeric][continuation][curves][heavy]") {
   // The symmetric family's Neimark-Sacker curve from 839 J runs down in energy to a 1:1 strong
   // resonance near 812.9 J, alpha 1.231: both eigenvalues at +1, on the symmetric family's
   // branch-point curve, along which the bound of stable gaits goes on.
@@ -640,7 +640,7 @@ TEST_CASE(
 TEST_CASE(
     "A family of stable gaits that reaches l0 ends kLegLengthMargin below it, located, and so does the "
     "end's curve, up to where its gaits stop being stable",
-    "[numeric][continuation][curves]") {
+    "[numeric][continuation][curves][heavy]") {
   // At 839 J the symmetric family's stable gaits reach l0 near alpha = 1.19 (a stride from above
   // l0 fails at once, so the end lies kLegLengthMargin below it); the stance leg is longest at
   // the VLO there.

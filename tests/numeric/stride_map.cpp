@@ -115,7 +115,7 @@ TEST_CASE("Near a stable gait a walk approaches it at the rate of the largest ei
 }
 
 TEST_CASE("Point mode finds symmetric and asymmetric gaits and each is a fixed point",
-          "[numeric][fixed_points]") {
+          "[numeric][fixed_points][heavy]") {
   const WalkSettings settings = map_at(14);
   const std::vector<FixedPoint> gaits = fixed_points_at(settings, 812.0);
   REQUIRE(gaits.size() >= 2);
@@ -130,7 +130,7 @@ TEST_CASE("Point mode finds symmetric and asymmetric gaits and each is a fixed p
 }
 
 TEST_CASE("A fixed point found in point mode is found from a scan with a nearby configuration",
-          "[numeric][fixed_points]") {
+          "[numeric][fixed_points][heavy]") {
   const FixedPoint& fp = stable_gait();
   const std::vector<FixedPoint> at_point = fixed_points_at(map_at(17), 807.0);
   const auto same_z = [&](const FixedPoint& g) { return distance(g.z, fp.z) < 1e-8; };

@@ -31,7 +31,7 @@ WalkSettings map_at(double alpha) {
 } // namespace
 
 TEST_CASE("dP/dz by the variational equations equals the differences' at every seed-scan gait",
-          "[numeric][variational]") {
+          "[numeric][variational][heavy]") {
   const ScanFixedPoints& found = seed_scan_gaits();
   REQUIRE(found.gaits.size() > 100);
   double largest = 0.0;
@@ -57,7 +57,7 @@ TEST_CASE("dP/dz by the variational equations equals the differences' at every s
 }
 
 TEST_CASE("dP/dp by the variational equations equals the differences' for every parameter",
-          "[numeric][variational]") {
+          "[numeric][variational][heavy]") {
   // A stable symmetric gait (807 J, alpha_17) and an asymmetric one (812 J, alpha_14), found
   // from the seed scan, at which every column of dP/dp is compared.
   const ScanFixedPoints& found = seed_scan_gaits();
