@@ -183,8 +183,7 @@ class Lockstep {
     };
     // The step that some lane hands over. Each step's values are the loop body's own and are
     // copied here only at the break: with the loop writing these, GCC kept them in memory, and
-    // every step's chain of dependent operations ran through stores and reloads (the scan took
-    // 12 % longer).
+    // every step's chain of dependent operations ran through stores and reloads.
     State<Pack> end;
     Evaluation<Pack> e;
     StepFires<Mask> check;

@@ -32,8 +32,7 @@
 ///
 /// Between events the tangent's arithmetic is fused multiply-adds (detail::multiply_add, one
 /// rounding each), where the state's has none. Its hundred-odd operations a step compete with
-/// the state's for the floating-point units, and fused they are far fewer (with the rows
-/// double-buffered, a map with dP/dz in 8 lanes took 12 % less time when they were introduced).
+/// the state's for the floating-point units, and fused they are far fewer.
 /// An explicit FMA rounds the same in a lane and in a walker, so the lanes stay bit-identical to
 /// it.
 #include <Eigen/Core>

@@ -357,8 +357,8 @@ std::vector<FixedPoint> gaits_near(double energy, double alpha, double stiffness
     CHECK(all[i].converged);
     CHECK(all[i].residual < 1e-9);
     for (std::size_t j = 0; j < i; ++j) {
-      // One answer per gait: no two within the merge distance, nor within 1e-6 at all (the
-      // cloud of issue 15 lay within 2e-7).
+      // One answer per gait: no two within the merge distance, nor within 1e-6 at all (a cloud
+      // of near-copies of one gait would lie within 2e-7).
       CHECK_FALSE(same_gait(all[i], all[j]));
       CHECK(std::max(std::fabs(all[i].z.y - all[j].z.y), std::fabs(all[i].z.vy - all[j].z.vy)) > 1e-6);
     }
@@ -413,9 +413,8 @@ TEST_CASE("Point mode 1e-6 from a fold reports the two gaits on one side once ea
 
 TEST_CASE("Every point of a Neimark-Sacker curve in (alpha, E) satisfies its defining system to 1e-9",
           "[numeric][continuation][curves]") {
-  // From the Neimark-Sacker point at 839 J, followed in (alpha, E) over 830 to 840 J. The tolerance
-  // is the corrector's with a differences Jacobian (atlas_options): issue 9 asks for 1e-9, which
-  // needs the variational Jacobian (not on this branch).
+  // From the Neimark-Sacker point at 839 J, followed in (alpha, E) over 830 to 840 J. Curve points
+  // to 1e-9 need the corrector's exact (variational) Jacobian.
   const std::vector<Bifurcation> ns = of_kind(at_839(1.0), BifurcationKind::neimark_sacker);
   REQUIRE(!ns.empty());
   const Bifurcation& b = ns.front();

@@ -137,11 +137,10 @@ SLIPWALK_INLINE void set_lane(stdx::simd_mask<double, Abi>& m, int i, bool v) {
 namespace slipwalk {
 
 /// Lanes of a lockstep batch: as many as the widest native vector of doubles holds, chosen at
-/// build time (the Release build compiles for this machine, -march=native). Measured on AVX-512
-/// (AMD EPYC), ns per RK4 step of the seed scan in one run: 8 lanes 7.5, 4 lanes 13.3,
-/// one walker alone 55.5. A step is bound by the latency of its chain of square roots and
-/// divisions, which more lanes in one instruction share; wider than native (16 lanes, emulated
-/// by fixed_size) GCC 12 no longer inlines the packs' operations and a step costs 8 times more.
+/// build time (the Release build compiles for this machine, -march=native). A step is bound by
+/// the latency of its chain of square roots and divisions, which more lanes in one instruction
+/// share; wider than native (emulated by fixed_size) GCC 12 no longer inlines the packs'
+/// operations. The benchmark prints the figures per lane count (docs/performance.md).
 #if SLIPWALK_SIMD
 inline constexpr int kLanes = int(detail::stdx::native_simd<double>::size());
 #else
