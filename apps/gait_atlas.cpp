@@ -148,7 +148,7 @@ int main(int argc, char** argv) {
     if (spec.mode == "region" && !start.empty()) throw Error("--start is for families, not a region");
     if (const std::string problem = validate(spec); !problem.empty()) throw Error(problem);
     if (threads_option->count() > 0) {
-      if (threads < 1) throw Error("--threads must be at least 1, got " + std::to_string(threads));
+      check_threads(threads);
       omp_set_num_threads(threads);
     }
     if (spec.mode == "region" && output.empty()) output = "atlas.h5";

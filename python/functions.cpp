@@ -17,6 +17,7 @@
 #endif
 
 #include <slipwalk/fixed_points.hpp>
+#include <slipwalk/limits.hpp>
 #include <slipwalk/scan.hpp>
 #include <slipwalk/trajectory.hpp>
 
@@ -63,7 +64,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 class Threads {
  public:
   explicit Threads(std::optional<int> threads) {
-    if (threads && *threads < 1) throw Error("threads must be at least 1, got " + std::to_string(*threads));
+    if (threads) check(check_thread_count(*threads, "threads"));
 #ifdef _OPENMP
     if (threads) omp_set_num_threads(*threads);
 #endif
@@ -156,6 +157,8 @@ StrideResult stride_map(double energy, double alpha, double y, double vy, double
   if (derivatives) {
     choose_jacobian(newton, Integrator{}, jacobian_method, difference_step);
     check(validate_point_search(settings, energy, newton));
+    if (newton.jacobian == JacobianMethod::differences)
+      check(validate_difference_step(Integrator{}, dt, newton.difference_step));
   }
   StrideResult r;
   py::gil_scoped_release unlocked;
@@ -192,6 +195,8 @@ py::object fixed_points(double energy, double alpha, double dt, const std::strin
   newton.tolerance = tolerance;
   choose_jacobian(newton, Integrator{}, jacobian_method, difference_step);
   check(validate_point_search(map, energy, newton));
+  if (newton.jacobian == JacobianMethod::differences)
+    check(validate_difference_step(Integrator{}, dt, newton.difference_step));
   PointSearch search;
   for (const auto& [y, vy] : guesses) search.guesses.push_back({y, vy});
   const Threads team(threads);

@@ -46,10 +46,14 @@ std::string text(const toml::node& n, const std::string& where, const std::strin
   throw Error(where + key + " must be a string");
 }
 
+/// The most lines and seed points of a region: 1000 lines of 1000 seeds are 10^6 point searches,
+/// days of continuation, whose tables still fit in memory (10^9 ended in bad_alloc).
+constexpr int kMaxRegionCount = 1000;
+
 int count(const toml::node& n, const std::string& where, const std::string& key) {
   const auto v = n.as_integer();
-  if (!v || v->get() < 0 || v->get() > 100000)
-    throw Error(where + key + " must be an integer from 0 to 100000");
+  if (!v || v->get() < 1 || v->get() > kMaxRegionCount)
+    throw Error(where + key + " must be an integer from 1 to " + std::to_string(kMaxRegionCount));
   return static_cast<int>(v->get());
 }
 
@@ -200,6 +204,13 @@ std::string validate(const AtlasSpec& s) {
   if (std::string problem = validate(s.settings.model); !problem.empty()) return problem;
   if (!positive(s.settings.dt)) return "map dt must be positive and finite";
   if (!positive(s.derivatives.difference_step)) return "difference step must be positive and finite";
+  // As find_fixed_points: a step below the map's noise makes its differences rounding noise.
+  if (s.derivatives.method == JacobianMethod::differences) {
+    if (std::string problem =
+            validate_difference_step(Integrator{}, s.settings.dt, s.derivatives.difference_step);
+        !problem.empty())
+      return problem;
+  }
   if (!std::isfinite(s.energy)) return "energy must be finite";
   const double alpha = s.settings.touchdown_angle;
   if (!(alpha > 0.0 && alpha <= std::numbers::pi / 2)) return "alpha must lie in (0, pi/2] rad";
@@ -219,7 +230,8 @@ std::string validate(const AtlasSpec& s) {
   if (a.max > std::numbers::pi / 2 + 1e-15) return "the range of alpha must lie in (0, pi/2] rad";
   if (s.mode == "region") {
     if (s.region[0] == s.region[1]) return "the region needs two different parameters";
-    if (s.lines < 1 || s.seed_points < 1) return "lines and seed_points must be at least 1";
+    if (s.lines < 1 || s.seed_points < 1 || s.lines > kMaxRegionCount || s.seed_points > kMaxRegionCount)
+      return "lines and seed_points must be from 1 to " + std::to_string(kMaxRegionCount);
   }
   return {};
 }

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include <slipwalk/limits.hpp>
 #include <slipwalk/model.hpp>
 
 #include <slipwalk/io/error.hpp>
@@ -111,16 +112,9 @@ inline std::string range_help(const std::string& text, double low, double high) 
   return text + range;
 }
 
-/// The most OpenMP threads an app starts (--threads): far more than today's machines have
-/// cores, and few enough that libgomp can start them (it crashes at 100000).
-inline constexpr int kMaxThreads = 1024;
-
-/// Throws Error unless 1 <= `threads` <= kMaxThreads.
+/// Throws Error unless 1 <= `threads` <= kMaxThreads (limits.hpp).
 inline void check_threads(int threads) {
-  if (threads < 1 || threads > kMaxThreads) {
-    throw Error("--threads must be at least 1 and at most " + std::to_string(kMaxThreads) + ", got " +
-                std::to_string(threads));
-  }
+  if (std::string problem = check_thread_count(threads, "--threads"); !problem.empty()) throw Error(problem);
 }
 
 /// Prints "<program>: error: <message>" as one line of at most about 500 characters (a message

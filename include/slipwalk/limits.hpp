@@ -18,6 +18,9 @@ inline constexpr double kMinTimeStep = 1e-6;    ///< smallest integration step [
 inline constexpr double kMaxTimeStep = 1e-2;    ///< largest RK4 step [s]
 inline constexpr double kMinStrideTime = 0.1;   ///< smallest max_stride_time [s]
 inline constexpr double kMaxStrideTime = 100.0; ///< largest max_stride_time [s]
+/// The most OpenMP threads a run starts: far more than today's machines have cores, and few
+/// enough that libgomp can start them (it crashes at 100000).
+inline constexpr int kMaxThreads = 1024;
 
 /// "<what> must lie in [low, high] <units>, got <value>" if `value` is outside [low, high],
 /// "<what> must be positive and finite" if it is not, or an empty string.
@@ -30,6 +33,13 @@ inline std::string check_range(double value, double low, double high, std::strin
                 what.data(), low, high, units.empty() ? "" : " ", static_cast<int>(units.size()),
                 units.data(), value);
   return text;
+}
+
+/// "<what> must be at least 1 and at most kMaxThreads, got <threads>", or an empty string.
+inline std::string check_thread_count(int threads, std::string_view what) {
+  if (threads >= 1 && threads <= kMaxThreads) return {};
+  return std::string(what) + " must be at least 1 and at most " + std::to_string(kMaxThreads) + ", got " +
+         std::to_string(threads);
 }
 
 /// A problem with an RK4 step `dt` [s] named `what` (its range: [kMinTimeStep, kMaxTimeStep]).

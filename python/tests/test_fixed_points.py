@@ -71,6 +71,9 @@ def test_a_guess():
      ["--energy", 839, "--alpha", 1.068, "--jacobian", "differences", "--difference-step", 0]),
     (dict(energy=839, alpha=1.068, difference_step=1e-6),
      ["--energy", 839, "--alpha", 1.068, "--difference-step", 1e-6]),
+    # A step of 1e-17 made the Jacobian rounding noise: the unstable gait (|lambda| 1.118) "stable".
+    (dict(energy=839, alpha=1.068, jacobian_method="differences", difference_step=1e-17),
+     ["--energy", 839, "--alpha", 1.068, "--jacobian", "differences", "--difference-step", 1e-17]),
 ])
 def test_bad_input_raises_the_executables_message(python, app):
     with pytest.raises(ValueError) as raised:
@@ -79,5 +82,5 @@ def test_bad_input_raises_the_executables_message(python, app):
 
 
 def test_bad_thread_count():
-    with pytest.raises(ValueError, match="threads must be at least 1, got 0"):
+    with pytest.raises(ValueError, match="threads must be at least 1 and at most 1024, got 0"):
         slipwalk.fixed_points(839, 1.068, threads=0)

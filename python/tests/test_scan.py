@@ -81,9 +81,11 @@ def test_bad_input_raises_the_executables_message(python, app):
     assert str(raised.value) == app_error(SCAN_GRID, *app)
 
 
-def test_bad_thread_count():
-    with pytest.raises(ValueError, match="threads must be at least 1, got -2"):
-        slipwalk.scan(**GRID, threads=-2)
+@pytest.mark.parametrize("threads", [-2, 0, 1025])
+def test_bad_thread_count(threads):
+    # 1025 threads killed the interpreter in libgomp; the apps' bound holds here too.
+    with pytest.raises(ValueError, match=f"threads must be at least 1 and at most 1024, got {threads}"):
+        slipwalk.scan(**GRID, threads=threads)
 
 
 CHILD = """

@@ -81,6 +81,13 @@ TEST_CASE("gait_atlas refuses bad input in one line and touches no file", "[app]
       {" --energy 700 --alpha 1.15", "below the potential energy"},
       {" --energy 839 --alpha 1.15 --rules fancy", "unknown rule set 'fancy'"},
       {" --energy 839 --alpha 1.15 --bogus 3", "--bogus"},
+      // A difference step of 1e-17 made the Jacobian rounding noise (30 s and garbage), 10^5
+      // threads crashed libgomp, 10^9 lines ended in bad_alloc: refused as the other apps do.
+      {" --energy 839 --alpha 1.15 --jacobian differences --difference-step 1e-17",
+       "difference step 1e-17 is below"},
+      {" --energy 839 --alpha 1.15 --threads 100000",
+       "--threads must be at least 1 and at most 1024, got 100000"},
+      {" --region alpha,energy --lines 1000000000", "lines and seed_points must be from 1 to 1000"},
   };
   for (const auto& c : cases) {
     const Run r = run(kGaitAtlas + c.args + " --overwrite -o " + sentinel);
@@ -99,7 +106,10 @@ TEST_CASE("gait_atlas refuses bad input in one line and touches no file", "[app]
     std::string key = "a";
     for (int i = 0; i < 60000; ++i) key += ".a";
     write_text(deep, key + " = 1\n");
+    const std::string big = (dir / "big.toml").string();
+    write_text(big, "mode = \"region\"\nlines = 100000\n");
     for (const auto& [config, says] : {std::pair{deep, std::string("nested too deeply")},
+                                       std::pair{big, std::string("lines must be an integer from 1 to 1000")},
                                        std::pair{dir.path().string(), std::string("is a directory")}}) {
       const Run r =
           run(kGaitAtlas + " --config " + config + " --energy 839 --alpha 1.15 --overwrite -o " + sentinel);
