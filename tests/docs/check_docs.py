@@ -132,10 +132,19 @@ def scratch_folder(build, page):
     shutil.rmtree(folder, ignore_errors=True)
     folder.mkdir(parents=True)
     (folder / "build").symlink_to(build)
-    for entry in REPO.iterdir():
-        if entry.name not in (".git", "build") and not entry.name.startswith("build-"):
-            (folder / entry.name).symlink_to(entry)
+    # The repository's own entries only: what a user's runs left at the top (the README's first
+    # command writes scan.h5 and fixed_points.h5 there) must not reach the pages' sessions.
+    for name in tracked_top_level():
+        if name != "build" and not name.startswith("build-"):
+            (folder / name).symlink_to(REPO / name)
     return folder
+
+
+def tracked_top_level():
+    listed = subprocess.run(["git", "-C", str(REPO), "ls-files", "-z"], capture_output=True)
+    if listed.returncode != 0:
+        raise SystemExit(f"check_docs: cannot list the repository's files: {listed.stderr.decode().strip()}")
+    return sorted({path.split("/", 1)[0] for path in listed.stdout.decode().split("\0") if path})
 
 
 def run(command, folder):
