@@ -58,8 +58,8 @@ const std::string kTiny =
 } // namespace
 
 TEST_CASE(
-    "A second run on the output of a running scan is refused naming its process; the first "
-    "one's file is its own",
+    "A second run on the output of a running scan is refused naming its process, and the first "
+    "run's file is its own",
     "[app][scan_grid][journal]") {
   const ScratchDir dir;
   const std::string out = (dir / "race.h5").string();

@@ -464,8 +464,8 @@ TEST_CASE("Every point of a Neimark-Sacker curve in (alpha, E) satisfies its def
 }
 
 TEST_CASE(
-    "A fold curve in (alpha, E) that runs into a tangential touchdown ends there, through the second fold; "
-    "the touchdown's curve goes on to a Neimark-Sacker point",
+    "A fold curve in (alpha, E) that runs into a tangential touchdown ends there, through the second "
+    "fold, and the touchdown's curve goes on to a Neimark-Sacker point",
     "[numeric][continuation][curves][heavy]") {
   // The fold at 810 J near alpha = 1.2777 has a curve that turns in energy near 802 J and comes
   // back to 810 J at the family's second fold near alpha = 1.3034, beside the family's end where
