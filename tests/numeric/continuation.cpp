@@ -98,7 +98,7 @@ bool turns_back_at(const Families& f, const Bifurcation& b) {
   return (before > 0.0) == (after > 0.0);
 }
 
-// Issue 15's example: E = 816 J, k = 12 kN/m, a branch point near alpha = 1.2052.
+// E = 816 J, k = 12 kN/m, a branch point near alpha = 1.2052.
 constexpr double kEnergy = 816.0;
 constexpr double kStiffness = 12000.0;
 
@@ -125,7 +125,7 @@ TEST_CASE("A branch point is located on the symmetric family near alpha = 1.2052
   const Bifurcation& b = symmetric_branch_point(f);
   const double alpha = b.at.parameter(Parameter::alpha);
   INFO("branch point at alpha = " << alpha << ", y* = " << b.at.z.y);
-  // Issue 15: stable symmetric gait at 1.2050, unstable at 1.2054.
+  // The symmetric gait is stable at 1.2050 and unstable at 1.2054.
   CHECK(alpha > 1.2050);
   CHECK(alpha < 1.2054);
   CHECK(b.at.z.vy == 0.0);
@@ -179,7 +179,7 @@ TEST_CASE("The asymmetric family born at the branch point satisfies P(z) = z wit
 
 namespace {
 
-// Issue 9's example: the families through the gaits at E = 839 J, alpha = 1.15 over the seed's
+// The families through the gaits at E = 839 J, alpha = 1.15 over the seed's
 // range of alpha (a flip near 1.028 and a Neimark-Sacker point near 1.112 on the symmetric
 // family); and at E = 810 J through alpha = 1.29 (two folds bounding the stable gaits).
 constexpr double kAlphaMin = std::numbers::pi / 2 - std::numbers::pi / 5;
