@@ -29,10 +29,10 @@ FixedPointsReport from_scan(const FindFixedPointsCommand& c, const StopRequest& 
     throw Error(c.scan_path + ": the seed's criterion needs a scan of at least 2 strides");
   // Its gaits are reported with one model (fixed_points.h5): a scan over vy0 is fine, one over
   // a model parameter is not.
-  for (const ScanParameterInfo& p : kScanParameters) {
-    if (p.extra > 0 && spec.grid.extra[p.extra]) {
+  for (Parameter p : kScanParameters) {
+    if (info(p).kind == ParameterKind::model && spec.grid.extra_axis(p)) {
       throw Error(
-          c.scan_path + ": " + std::string(p.name) +
+          c.scan_path + ": " + std::string(parameter_name(p)) +
           " is an axis of this scan; find_fixed_points takes scans of one model (scan each value apart)");
     }
   }

@@ -104,13 +104,11 @@ int parse_find_fixed_points_command(int argc, const char* const* argv, FindFixed
       }
       for (const std::string& g : guesses)
         c.search.guesses.push_back(parse_guess(g, c.point.model.leg_length));
-    } else if (const std::string problem = check_time_step(c.map_dt, "map dt"); !problem.empty()) {
+    } else if (const std::string problem = check_parameter(Parameter::map_dt, c.map_dt); !problem.empty()) {
       throw Error(problem);
     }
     if (const std::string problem =
-            c.newton.jacobian == JacobianMethod::differences
-                ? validate_difference_step(c.integrator, c.map_dt, c.newton.difference_step)
-                : std::string();
+            validate_jacobian(c.integrator, c.map_dt, {c.newton.jacobian, c.newton.difference_step});
         !problem.empty()) {
       throw Error(problem);
     }

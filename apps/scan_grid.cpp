@@ -29,19 +29,20 @@ using namespace slipwalk;
 class GridOptions {
  public:
   GridOptions(CLI::App& app, Overrides<ScanSpec>& o) {
-    for (const ScanParameterInfo& p : kScanParameters) {
+    for (Parameter parameter : kScanParameters) {
+      const ParameterInfo& p = info(parameter);
       const std::string flag(p.flag);
+      // y0's axis holds fractions or heights (--y0-absolute), its file dimension an index.
       const std::string what =
-          std::string(p.long_name) + (p.units.empty() ? "" : " [" + std::string(p.units) + "]");
-      const int e = p.extra;
-      const ScanParameter parameter = p.parameter;
+          parameter == Parameter::y0 ? std::string("initial height") : help_text(parameter);
       // The axis the -min, -max and -count options set, made one if the parameter was fixed.
-      const auto axis = [e, parameter](ScanSpec& s) -> Axis& {
-        if (e < 0) return *s.grid.axis(parameter);
-        if (!s.grid.extra[e]) s.grid.extra[e] = Axis{0.0, 0.0, 1};
-        return *s.grid.extra[e];
+      const auto axis = [parameter](ScanSpec& s) -> Axis& {
+        if (extra_index(parameter) < 0) return *s.grid.axis(parameter);
+        std::optional<Axis>& a = s.grid.extra_axis(parameter);
+        if (!a) a = Axis{0.0, 0.0, 1};
+        return *a;
       };
-      const std::string range = parameter == ScanParameter::y0
+      const std::string range = parameter == Parameter::y0
                                     ? " (fractions of [l0 sin(alpha), l0], or heights [m] with --y0-absolute)"
                                     : "";
       Entry entry{parameter, {}, nullptr};
@@ -53,9 +54,9 @@ class GridOptions {
           o.add<int>(app, "--" + flag + "-count", what + " axis: number of values",
                      [axis](ScanSpec& s) -> int& { return axis(s).count; })};
       // The model's parameters have their fixed options already (add_model_options).
-      if (e < 1) {
-        entry.fixed =
-            app.add_option("--" + flag, fixed_[static_cast<int>(parameter)], what + ": a fixed value");
+      if (p.kind != ParameterKind::model) {
+        entry.fixed = app.add_option("--" + flag, fixed_[static_cast<std::size_t>(parameter)],
+                                     what + ": a fixed value");
       }
       entries_.push_back(entry);
     }
@@ -67,31 +68,31 @@ class GridOptions {
   void apply(CLI::App& app, ScanSpec& spec) const {
     if (y0_absolute_) spec.grid.y0_absolute = true;
     for (const Entry& entry : entries_) {
-      const ScanParameterInfo& p = kScanParameters[static_cast<int>(entry.parameter)];
-      const CLI::Option* fixed = entry.fixed ? entry.fixed : app.get_option("--" + std::string(p.flag));
+      const CLI::Option* fixed =
+          entry.fixed ? entry.fixed : app.get_option("--" + std::string(info(entry.parameter).flag));
       if (fixed->count() == 0) continue;
       for (const CLI::Option* a : entry.axis_options) {
         if (a->count() > 0)
           throw Error(fixed->get_name() + " fixes what " + a->get_name() + " makes an axis");
       }
-      const double v = fixed_[static_cast<int>(entry.parameter)];
-      if (p.extra < 0) {
+      const double v = fixed_[static_cast<std::size_t>(entry.parameter)];
+      if (extra_index(entry.parameter) < 0) {
         *spec.grid.axis(entry.parameter) = {v, v, 1};
       } else {
-        spec.grid.extra[p.extra].reset();
-        if (entry.parameter == ScanParameter::vy0) spec.grid.vy0 = v;
+        spec.grid.extra_axis(entry.parameter).reset();
+        if (entry.parameter == Parameter::vy0) spec.grid.vy0 = v;
       }
     }
   }
 
  private:
   struct Entry {
-    ScanParameter parameter;
+    Parameter parameter;
     std::array<CLI::Option*, 3> axis_options;
     CLI::Option* fixed; ///< nullptr for the model's: add_model_options has them
   };
   std::vector<Entry> entries_;
-  std::array<double, kScanParameters.size()> fixed_{};
+  std::array<double, kRegistry.size()> fixed_{};
   bool y0_absolute_ = false;
 };
 

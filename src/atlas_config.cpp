@@ -46,14 +46,12 @@ std::string text(const toml::node& n, const std::string& where, const std::strin
   throw Error(where + key + " must be a string");
 }
 
-/// The most lines and seed points of a region: 1000 lines of 1000 seeds are 10^6 point searches,
-/// days of continuation, whose tables still fit in memory (10^9 ended in bad_alloc).
-constexpr int kMaxRegionCount = 1000;
-
-int count(const toml::node& n, const std::string& where, const std::string& key) {
+/// An integer setting of `p`'s row, refused outside its range with the row's message.
+int count(const toml::node& n, const std::string& where, Parameter p) {
   const auto v = n.as_integer();
-  if (!v || v->get() < 1 || v->get() > kMaxRegionCount)
-    throw Error(where + key + " must be an integer from 1 to " + std::to_string(kMaxRegionCount));
+  if (!v) throw Error(where + std::string(parameter_name(p)) + " must be an integer");
+  if (std::string problem = check_parameter(p, double(v->get())); !problem.empty())
+    throw Error(where + problem);
   return static_cast<int>(v->get());
 }
 
@@ -125,13 +123,14 @@ std::vector<Field> fields() {
                       list += toml_string(parameter_name(s.region[1]));
                       return list + "]";
                     }});
-  f.push_back(
-      Field{"lines",
-            [](AtlasSpec& s, const toml::node& n, const std::string& w) { s.lines = count(n, w, "lines"); },
-            [](const AtlasSpec& s) { return std::to_string(s.lines); }});
+  f.push_back(Field{"lines",
+                    [](AtlasSpec& s, const toml::node& n, const std::string& w) {
+                      s.lines = count(n, w, Parameter::lines);
+                    },
+                    [](const AtlasSpec& s) { return std::to_string(s.lines); }});
   f.push_back(Field{"seed_points",
                     [](AtlasSpec& s, const toml::node& n, const std::string& w) {
-                      s.seed_points = count(n, w, "seed_points");
+                      s.seed_points = count(n, w, Parameter::seed_points);
                     },
                     [](const AtlasSpec& s) { return std::to_string(s.seed_points); }});
   f.push_back(number_field(
@@ -198,22 +197,19 @@ AtlasSpec default_atlas_spec() {
 }
 
 std::string validate(const AtlasSpec& s) {
-  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
   if (s.mode != "families" && s.mode != "region")
     return "mode must be families or region, got '" + s.mode + "'";
   if (std::string problem = validate(s.settings.model); !problem.empty()) return problem;
-  if (!positive(s.settings.dt)) return "map dt must be positive and finite";
-  if (!positive(s.derivatives.difference_step)) return "difference step must be positive and finite";
-  // As find_fixed_points: a step below the map's noise makes its differences rounding noise.
-  if (s.derivatives.method == JacobianMethod::differences) {
-    if (std::string problem =
-            validate_difference_step(Integrator{}, s.settings.dt, s.derivatives.difference_step);
-        !problem.empty())
-      return problem;
+  for (const auto& [p, v] :
+       {std::pair{Parameter::map_dt, s.settings.dt}, std::pair{Parameter::energy, s.energy},
+        std::pair{Parameter::alpha, s.settings.touchdown_angle}, std::pair{Parameter::lines, double(s.lines)},
+        std::pair{Parameter::seed_points, double(s.seed_points)}}) {
+    if (std::string problem = check_parameter(p, v); !problem.empty()) return problem;
   }
-  if (!std::isfinite(s.energy)) return "energy must be finite";
-  const double alpha = s.settings.touchdown_angle;
-  if (!(alpha > 0.0 && alpha <= std::numbers::pi / 2)) return "alpha must lie in (0, pi/2] rad";
+  if (std::string problem = validate_jacobian(Integrator{}, s.settings.dt, s.derivatives); !problem.empty())
+    return problem;
+  if (!(s.derivatives.difference_step > 0.0 && std::isfinite(s.derivatives.difference_step)))
+    return "difference step must be positive and finite";
   for (Parameter p : kParameters) {
     const ParameterRange& r = s.ranges[index_of(p)];
     const std::string name(parameter_name(p));
@@ -230,8 +226,6 @@ std::string validate(const AtlasSpec& s) {
   if (a.max > std::numbers::pi / 2 + 1e-15) return "the range of alpha must lie in (0, pi/2] rad";
   if (s.mode == "region") {
     if (s.region[0] == s.region[1]) return "the region needs two different parameters";
-    if (s.lines < 1 || s.seed_points < 1 || s.lines > kMaxRegionCount || s.seed_points > kMaxRegionCount)
-      return "lines and seed_points must be from 1 to " + std::to_string(kMaxRegionCount);
   }
   return {};
 }

@@ -16,8 +16,7 @@
 #include <string>
 #include <vector>
 
-#include <slipwalk/limits.hpp>
-#include <slipwalk/model.hpp>
+#include <slipwalk/parameters.hpp>
 
 #include <slipwalk/io/error.hpp>
 #include <slipwalk/io/integrators.hpp>
@@ -53,17 +52,21 @@ class Overrides {
   std::vector<std::function<void(Target&)>> setters_;
 };
 
-/// --mass, --leg-length, --stiffness, --gravity on the ModelParameters that `model` picks.
+/// A parameter's help: its long name and units, "leg stiffness [N m-1]".
+inline std::string help_text(Parameter p) {
+  const ParameterInfo& r = info(p);
+  return std::string(r.long_name) + (r.units.empty() ? "" : " [" + std::string(r.units) + "]");
+}
+
+/// --<flag> of each of the model's parameters (the registry's rows of kind model) on the
+/// ModelParameters that `model` picks.
 template <class Target, class Model>
 void add_model_options(CLI::App& app, Overrides<Target>& o, Model model) {
-  o.template add<double>(app, "--mass", "point mass m [kg]",
-                         [model](Target& t) -> double& { return model(t).mass; });
-  o.template add<double>(app, "--leg-length", "leg rest length l0 [m]",
-                         [model](Target& t) -> double& { return model(t).leg_length; });
-  o.template add<double>(app, "--stiffness", "leg stiffness k [N/m]",
-                         [model](Target& t) -> double& { return model(t).stiffness; });
-  o.template add<double>(app, "--gravity", "gravity g [m/s^2]",
-                         [model](Target& t) -> double& { return model(t).gravity; });
+  for (Parameter p : kParameters) {
+    if (info(p).kind != ParameterKind::model) continue;
+    o.template add<double>(app, "--" + std::string(info(p).flag), help_text(p),
+                           [model, p](Target& t) -> double& { return model_field(model(t), p); });
+  }
 }
 
 /// --integrator, --rtol, --atol and --max-step, setting `integrator` (whose values are the
@@ -112,9 +115,10 @@ inline std::string range_help(const std::string& text, double low, double high) 
   return text + range;
 }
 
-/// Throws Error unless 1 <= `threads` <= kMaxThreads (limits.hpp).
+/// Throws Error unless `threads` lies in its row's range (1 to kMaxThreads).
 inline void check_threads(int threads) {
-  if (std::string problem = check_thread_count(threads, "--threads"); !problem.empty()) throw Error(problem);
+  if (std::string problem = check_parameter(Parameter::threads, threads); !problem.empty())
+    throw Error(problem);
 }
 
 /// Prints "<program>: error: <message>" as one line of at most about 500 characters (a message

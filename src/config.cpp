@@ -196,7 +196,7 @@ Setter seed_axis(Axis& a, const std::string& source) {
   };
 }
 
-/// An extra axis (kScanParameters' `extra`): a table `[name]` makes the parameter an axis.
+/// An extra axis (Grid::extra_axis): a table `[name]` makes the parameter an axis.
 Setter extra_axis(std::optional<Axis>& a, const std::string& source) {
   return [&a, source](const toml::node& n, const std::string& key) {
     if (!a) a = Axis{0.0, 0.0, 1};
@@ -267,23 +267,23 @@ ScanSpec parse_scan_config(std::string_view text, const std::string& source, Sca
        }},
   };
   std::map<std::string, Setter> all = setters;
-  for (const ScanParameterInfo& p : kScanParameters) {
+  for (Parameter p : kScanParameters) {
     Grid& g = spec.grid;
-    const std::string name(p.name);
-    switch (p.parameter) {
-    case ScanParameter::energy: all[name] = seed_axis(g.energy, source); break;
-    case ScanParameter::alpha: all[name] = seed_axis(g.alpha, source); break;
-    case ScanParameter::y0: all[name] = seed_axis(g.y0_fraction, source); break;
-    case ScanParameter::vy0:
+    const std::string name(parameter_name(p));
+    switch (p) {
+    case Parameter::energy:
+    case Parameter::alpha:
+    case Parameter::y0: all[name] = seed_axis(*g.axis(p), source); break;
+    case Parameter::vy0:
       // vy0 = v fixes it, a table makes it an axis.
-      all[name] = [&g, source, axis = extra_axis(g.extra[p.extra], source)](const toml::node& n,
-                                                                            const std::string& key) {
+      all[name] = [&g, source, axis = extra_axis(g.extra_axis(p), source)](const toml::node& n,
+                                                                           const std::string& key) {
         if (n.is_table()) return axis(n, key);
         g.vy0 = as_number(n, key, source);
-        g.extra[0].reset();
+        g.extra_axis(Parameter::vy0).reset();
       };
       break;
-    default: all[name] = extra_axis(g.extra[p.extra], source); break; // fixed: [model]
+    default: all[name] = extra_axis(g.extra_axis(p), source); break; // fixed: [model]
     }
   }
   apply(document, all, "", source);
@@ -339,7 +339,8 @@ std::string to_toml(const ScanSpec& s) {
       << "locate_events = " << (s.locate_events ? "true" : "false") << "\n";
   // Top-level keys before the first table; the seed's scan has neither, and its text stays.
   if (s.grid.y0_absolute) out << "y0_absolute = true\n";
-  if (s.grid.vy0 != 0.0 && !s.grid.extra[0]) out << "vy0 = " << number_text(s.grid.vy0) << " # [m/s]\n";
+  if (s.grid.vy0 != 0.0 && !s.grid.extra_axis(Parameter::vy0))
+    out << "vy0 = " << number_text(s.grid.vy0) << " # [m/s]\n";
   // A model parameter that is also an axis below takes the axis' values; [model] keeps its default.
   out << "\n[model]\n"
       << "mass = " << number_text(s.model.mass) << " # [kg]\n"
@@ -350,10 +351,10 @@ std::string to_toml(const ScanSpec& s) {
   axis_text("alpha", "touchdown angle from the horizontal [rad]", s.grid.alpha);
   axis_text("y0", s.grid.y0_absolute ? "heights [m]" : "fractions of [l0 sin(alpha), l0]",
             s.grid.y0_fraction);
-  for (const ScanParameterInfo& p : kScanParameters) {
-    if (p.extra < 0 || !s.grid.extra[p.extra]) continue;
-    const std::string comment = "an axis [" + std::string(p.units) + "]";
-    axis_text(std::string(p.name).c_str(), comment.c_str(), *s.grid.extra[p.extra]);
+  for (Parameter p : kScanParameters) {
+    if (extra_index(p) < 0 || !s.grid.extra_axis(p)) continue;
+    const std::string comment = "an axis [" + std::string(parameter_units(p)) + "]";
+    axis_text(std::string(parameter_name(p)).c_str(), comment.c_str(), *s.grid.extra_axis(p));
   }
   return out.str();
 }

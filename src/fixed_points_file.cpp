@@ -62,7 +62,7 @@ FixedPointsFile read_fixed_points_file(const std::string& path) {
   r.integrator = read_integrator(file);
   r.model = read_model(file);
   r.map_dt = file.double_attribute("map_dt");
-  if (const std::string problem = check_time_step(r.map_dt, "map dt"); !problem.empty()) {
+  if (const std::string problem = check_parameter(Parameter::map_dt, r.map_dt); !problem.empty()) {
     throw Error(path + ": " + problem);
   }
   try {

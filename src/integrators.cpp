@@ -18,18 +18,11 @@ std::string validate_record(const Integrator& integrator) {
   if (integrator.name != "cvode")
     return "unknown integrator " + quote(integrator.name) + " (choose rk4 or cvode)";
   const CvodeOptions& o = integrator.cvode;
-  // Below 1e-15 CVODE cannot keep its error (it fails every run at once); above 1e-2 it is no
-  // cross-check. A step cap below kMinTimeStep would make every run endless.
-  if (std::string problem = check_range(o.relative_tolerance, 1e-15, 1e-2, "rtol", ""); !problem.empty())
-    return problem;
-  if (std::string problem = check_range(o.absolute_tolerance, 1e-300, 1.0, "atol", "[m, m/s]");
-      !problem.empty())
-    return problem;
-  if (o.max_step != 0.0) {
-    if (std::string problem = check_range(o.max_step, kMinTimeStep, 1.0, "max step", "s (or 0 for none)");
-        !problem.empty())
-      return problem;
+  for (const auto& [p, v] :
+       {std::pair{Parameter::rtol, o.relative_tolerance}, std::pair{Parameter::atol, o.absolute_tolerance}}) {
+    if (std::string problem = check_parameter(p, v); !problem.empty()) return problem;
   }
+  if (o.max_step != 0.0) return check_parameter(Parameter::max_step, o.max_step); // 0: none
   return {};
 }
 
@@ -51,19 +44,20 @@ double map_accuracy(const Integrator& integrator, double map_dt) {
 std::string validate_difference_step(const Integrator& integrator, double map_dt, double h) {
   // The eigenvalues' error is about the map's noise over h: 1e5 times the noise keeps it near
   // 1e-5. Above 1e-3 the differences span more than the map's curvature allows (1e-2: 0.4).
+  if (std::string problem = check_parameter(Parameter::difference_step, h); !problem.empty()) return problem;
   const double least = 1e5 * map_accuracy(integrator, map_dt);
+  if (h >= least) return {};
   char text[240];
-  if (std::string problem = check_range(h, least, 1e-3, "difference step", "[m, m/s]"); !problem.empty()) {
-    if (h > 0.0 && std::isfinite(h) && h < least) {
-      std::snprintf(text, sizeof text,
-                    "difference step %g is below %.2g, 1e5 times the accuracy of the stride map by %s: its "
-                    "differences would be rounding noise",
-                    h, least, describe(integrator, map_dt).c_str());
-      return text;
-    }
-    return problem;
-  }
-  return {};
+  std::snprintf(text, sizeof text,
+                "difference step %g is below %.2g, 1e5 times the accuracy of the stride map by %s: its "
+                "differences would be rounding noise",
+                h, least, describe(integrator, map_dt).c_str());
+  return text;
+}
+
+std::string validate_jacobian(const Integrator& integrator, double map_dt, const DerivativeOptions& d) {
+  if (d.method != JacobianMethod::differences) return {};
+  return validate_difference_step(integrator, map_dt, d.difference_step);
 }
 
 std::string describe(const Integrator& integrator, double dt) {

@@ -31,16 +31,16 @@ std::vector<double> axis_values(const Axis& a) {
 /// The dimensions of the configurations' variables: the free axes in kScanParameters' order.
 std::vector<std::string> grid_dims(const Grid& g) {
   std::vector<std::string> dims;
-  for (const ScanParameterInfo& p : kScanParameters) {
-    if (g.axis(p.parameter) != nullptr) dims.emplace_back(p.dimension);
+  for (Parameter p : kScanParameters) {
+    if (g.axis(p) != nullptr) dims.emplace_back(scan_dimension(p));
   }
   return dims;
 }
 
 std::vector<hsize_t> grid_shape(const Grid& g) {
   std::vector<hsize_t> shape;
-  for (const ScanParameterInfo& p : kScanParameters) {
-    if (const Axis* a = g.axis(p.parameter)) shape.push_back(hsize_t(a->count));
+  for (Parameter p : kScanParameters) {
+    if (const Axis* a = g.axis(p)) shape.push_back(hsize_t(a->count));
   }
   return shape;
 }
@@ -154,10 +154,10 @@ Dataset scan_layout(const ScanRun& run, const Provenance& provenance) {
   // The model's parameters that are fixed; those on an axis are its coordinates.
   for (const Attribute& a : model_attributes(spec.model)) {
     const auto p = std::find_if(kScanParameters.begin(), kScanParameters.end(),
-                                [&](const ScanParameterInfo& i) { return i.name == a.name; });
-    if (p == kScanParameters.end() || grid.axis(p->parameter) == nullptr) d.add_attributes({a});
+                                [&](Parameter i) { return parameter_name(i) == a.name; });
+    if (p == kScanParameters.end() || grid.axis(*p) == nullptr) d.add_attributes({a});
   }
-  if (!grid.extra[0]) d.add_attributes({{"vy0", grid.vy0}});
+  if (!grid.extra_axis(Parameter::vy0)) d.add_attributes({{"vy0", grid.vy0}});
   if (grid.y0_absolute) d.add_attributes({{"y0_absolute", std::int64_t{1}}});
   d.add_attributes({{"dt", spec.dt},
                     {"strides", std::int64_t{spec.strides}},
@@ -172,15 +172,15 @@ Dataset scan_layout(const ScanRun& run, const Provenance& provenance) {
                     {"wall_seconds", run.wall_seconds},
                     {"configuration", to_toml(spec)}});
 
-  for (const ScanParameterInfo& p : kScanParameters) {
-    const Axis* a = grid.axis(p.parameter);
+  for (Parameter p : kScanParameters) {
+    const Axis* a = grid.axis(p);
     if (a == nullptr) continue;
-    if (p.parameter == ScanParameter::y0) {
-      d.add_dimension(std::string(p.dimension), index_values(a->count), std::string(p.units),
-                      std::string(p.long_name));
+    if (p == Parameter::y0) {
+      d.add_dimension(std::string(scan_dimension(p)), index_values(a->count), "",
+                      "index of the initial height");
     } else {
-      d.add_dimension(std::string(p.dimension), axis_values(*a), std::string(p.units),
-                      std::string(p.long_name));
+      d.add_dimension(std::string(scan_dimension(p)), axis_values(*a), std::string(parameter_units(p)),
+                      std::string(info(p).long_name));
     }
   }
   d.add_dimension("vlo", index_values(spec.strides + 1), "", "VLO number, 0 the start");
@@ -191,7 +191,7 @@ Dataset scan_layout(const ScanRun& run, const Provenance& provenance) {
                    "initial height as a fraction of [l0 sin(alpha), l0]", "1");
   }
   // y0 on (alpha, y0_index), and on leg_length too where that is an axis.
-  const std::optional<Axis>& l0 = grid.extra[kScanParameters[int(ScanParameter::leg_length)].extra];
+  const std::optional<Axis>& l0 = grid.extra_axis(Parameter::leg_length);
   const int lengths = l0 ? l0->count : 1;
   std::vector<double> y0(std::size_t(grid.alpha.count) * grid.y0_fraction.count * lengths);
   std::size_t i = 0;

@@ -375,7 +375,6 @@ inline double minimum_vlo_energy(const ModelParameters& p, double alpha) {
 /// `newton`, in one line, or an empty string.
 inline std::string validate_point_search(const WalkSettings& map, double energy,
                                          const NewtonOptions& newton) {
-  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
   if (std::string problem = validate(map.model); !problem.empty()) return problem;
   const double alpha = map.touchdown_angle;
   if (!(alpha > 0.0 && alpha <= std::numbers::pi / 2)) return "alpha must lie in (0, pi/2] rad";
@@ -384,9 +383,11 @@ inline std::string validate_point_search(const WalkSettings& map, double energy,
     return "energy " + std::to_string(energy) + " J is below the potential energy of every VLO height in " +
            "[l0 sin(alpha), l0] (at least " + std::to_string(least) + " J)";
   }
-  if (std::string problem = check_time_step(map.dt, "map dt"); !problem.empty()) return problem;
-  if (!positive(newton.difference_step)) return "difference step must be positive and finite";
-  if (!positive(newton.tolerance)) return "tolerance must be positive and finite";
+  for (const auto& [p, v] :
+       {std::pair{Parameter::map_dt, map.dt}, std::pair{Parameter::difference_step, newton.difference_step},
+        std::pair{Parameter::tolerance, newton.tolerance}}) {
+    if (std::string problem = check_parameter(p, v); !problem.empty()) return problem;
+  }
   return {};
 }
 

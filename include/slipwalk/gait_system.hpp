@@ -58,21 +58,6 @@ constexpr std::string_view family_kind_name(FamilyKind k) {
 /// Strides of one gait of a family: 2 for period_two, else 1.
 constexpr int period_of(FamilyKind k) { return k == FamilyKind::period_two ? 2 : 1; }
 
-/// The unit of a parameter in continuation's unknowns: a step of 1 changes it by this much,
-/// chosen so that a family of the seed's ranges changes about as much in each unknown
-/// (y* by millimetres per 0.01 rad of alpha, per 1 J of energy, per 500 N/m of stiffness).
-constexpr double continuation_scale(Parameter p) {
-  switch (p) {
-  case Parameter::energy: return 10.0;    // [J]
-  case Parameter::alpha: return 0.1;      // [rad]
-  case Parameter::stiffness: return 5e3;  // [N/m]
-  case Parameter::mass: return 10.0;      // [kg]
-  case Parameter::leg_length: return 0.1; // [m]
-  case Parameter::gravity: return 1.0;    // [m/s^2]
-  }
-  return 1.0;
-}
-
 /// A gait system evaluated at one x.
 struct GaitValue {
   bool ok = false;                 ///< every stride and derivative completed

@@ -11,9 +11,9 @@
 ///
 /// Energy, alpha and y0 are always the first three axes, the seed's (a fixed value is an axis of
 /// one value there, so that every scan file has the seed's dimensions); vy0, stiffness, mass,
-/// leg length and gravity follow, in that order, where they are axes. kScanParameters is the
-/// one description of all eight that the command line, the experiment file and the scan file
-/// read.
+/// leg length and gravity follow, in that order, where they are axes: kScanParameters, the rows
+/// of the parameter registry with a scan axis, which the command line, the experiment file and
+/// the scan file read.
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -21,7 +21,7 @@
 #include <optional>
 #include <string_view>
 
-#include <slipwalk/model.hpp>
+#include <slipwalk/parameters.hpp>
 
 namespace slipwalk {
 
@@ -34,34 +34,21 @@ struct Axis {
   double value(int i) const { return min + i * ((max - min) / count); }
 };
 
-/// The parameters a scan varies, in the order of the scan file's dimensions.
-enum class ScanParameter : std::int8_t { energy, alpha, y0, vy0, stiffness, mass, leg_length, gravity };
-
 /// The axes after (energy, alpha, y0): vy0 and the model's parameters.
-inline constexpr int kExtraAxes = 5;
+inline constexpr int kExtraAxes = kScanAxes - 3;
 
-/// What the command line, the experiment file and the scan file call a scan parameter.
-struct ScanParameterInfo {
-  ScanParameter parameter;
-  std::string_view name;      ///< TOML key and, for a fixed value, the scan file's root attribute
-  std::string_view flag;      ///< command line: --flag VALUE, or --flag-min, --flag-max, --flag-count
-  std::string_view dimension; ///< the scan file's dimension where it is an axis
-  std::string_view units;     ///< UDUNITS
-  std::string_view long_name;
-  int extra; ///< index into Grid::extra, or -1 for the three axes every grid has
-};
+/// Whether `p` is one of the scan's axes.
+constexpr bool is_scan_axis(Parameter p) { return info(p).scan_axis >= 0; }
 
-inline constexpr std::array<ScanParameterInfo, 8> kScanParameters{{
-    {ScanParameter::energy, "energy", "energy", "energy", "J", "total mechanical energy", -1},
-    {ScanParameter::alpha, "alpha", "alpha", "alpha", "rad", "leg angle at touchdown from the horizontal",
-     -1},
-    {ScanParameter::y0, "y0", "y0", "y0_index", "", "index of the initial height", -1},
-    {ScanParameter::vy0, "vy0", "vy0", "vy0", "m s-1", "vertical velocity at the start VLO", 0},
-    {ScanParameter::stiffness, "stiffness", "stiffness", "stiffness", "N m-1", "leg stiffness", 1},
-    {ScanParameter::mass, "mass", "mass", "mass", "kg", "point mass", 2},
-    {ScanParameter::leg_length, "leg_length", "leg-length", "leg_length", "m", "leg rest length", 3},
-    {ScanParameter::gravity, "gravity", "gravity", "gravity", "m s-2", "gravitational acceleration", 4},
-}};
+/// The place of the scan axis `p` among the extra axes (Grid::extra), or -1 for the three
+/// axes every grid has.
+constexpr int extra_index(Parameter p) { return info(p).scan_axis - 3; }
+
+/// The scan file's dimension of the axis `p`: its name, but for y0, whose heights depend on
+/// alpha and leave an index as the dimension.
+constexpr std::string_view scan_dimension(Parameter p) {
+  return p == Parameter::y0 ? "y0_index" : info(p).name;
+}
 
 /// Position of one configuration on the grid.
 struct GridIndex {
@@ -81,31 +68,35 @@ struct Grid {
   Axis y0_fraction{0.0, 1.0, 25}; ///< of [l0 sin(alpha), l0], dimensionless; [m] if y0_absolute
   bool y0_absolute = false;       ///< y0_fraction holds heights [m], not fractions
   double vy0 = 0.0;               ///< the start's vertical velocity where it is no axis [m/s]
-  /// The axes of vy0, stiffness, mass, leg length and gravity (kScanParameters' `extra`), each
-  /// absent where its parameter is fixed: at `vy0` above, or at the model's value.
+  /// The axes of vy0, stiffness, mass, leg length and gravity (by extra_index), each absent
+  /// where its parameter is fixed: at `vy0` above, or at the model's value.
   std::array<std::optional<Axis>, kExtraAxes> extra{};
 
-  /// The axis of `p`, or nullptr where it is fixed.
-  const Axis* axis(ScanParameter p) const {
+  /// The axis of the scan axis `p`, or nullptr where it is fixed.
+  const Axis* axis(Parameter p) const {
     switch (p) {
-    case ScanParameter::energy: return &energy;
-    case ScanParameter::alpha: return &alpha;
-    case ScanParameter::y0: return &y0_fraction;
+    case Parameter::energy: return &energy;
+    case Parameter::alpha: return &alpha;
+    case Parameter::y0: return &y0_fraction;
     default: {
-      const auto& a = extra[kScanParameters[static_cast<int>(p)].extra];
+      const auto& a = extra[std::size_t(extra_index(p))];
       return a ? &*a : nullptr;
     }
     }
   }
 
-  Axis* axis(ScanParameter p) { return const_cast<Axis*>(static_cast<const Grid&>(*this).axis(p)); }
+  Axis* axis(Parameter p) { return const_cast<Axis*>(static_cast<const Grid&>(*this).axis(p)); }
+
+  /// The optional axis of vy0 or a model parameter `p`: absent where it is fixed.
+  std::optional<Axis>& extra_axis(Parameter p) { return extra[std::size_t(extra_index(p))]; }
+  const std::optional<Axis>& extra_axis(Parameter p) const { return extra[std::size_t(extra_index(p))]; }
 
   /// The number of configurations, or nullopt where it exceeds kMaxGridSize (or a count is not
   /// positive).
   std::optional<std::int64_t> checked_size() const {
     std::int64_t n = 1;
-    for (const ScanParameterInfo& p : kScanParameters) {
-      const Axis* a = axis(p.parameter);
+    for (Parameter p : kScanParameters) {
+      const Axis* a = axis(p);
       if (a == nullptr) continue;
       if (a->count <= 0 || n > kMaxGridSize / a->count) return std::nullopt;
       n *= a->count;
@@ -149,23 +140,28 @@ struct Grid {
   }
 
   /// The start's vertical velocity [m/s] at `g`.
-  double vy0_at(const GridIndex& g) const { return extra[0] ? extra[0]->value(g.extra[0]) : vy0; }
+  double vy0_at(const GridIndex& g) const {
+    const std::optional<Axis>& a = extra_axis(Parameter::vy0);
+    return a ? a->value(g.extra[std::size_t(extra_index(Parameter::vy0))]) : vy0;
+  }
 
   /// `model` with the model parameters that are axes set to their values at `g`.
   ModelParameters model_at(const GridIndex& g, ModelParameters model) const {
-    const auto set = [&](ScanParameter p, double& value) {
-      const int e = kScanParameters[static_cast<int>(p)].extra;
-      if (extra[e]) value = extra[e]->value(g.extra[e]);
-    };
-    set(ScanParameter::stiffness, model.stiffness);
-    set(ScanParameter::mass, model.mass);
-    set(ScanParameter::leg_length, model.leg_length);
-    set(ScanParameter::gravity, model.gravity);
+    for (Parameter p : kScanParameters) {
+      if (info(p).kind != ParameterKind::model) continue;
+      const std::size_t e = std::size_t(extra_index(p));
+      if (extra[e]) model_field(model, p) = extra[e]->value(g.extra[e]);
+    }
     return model;
   }
 
   /// Whether any model parameter is an axis.
-  bool varies_model() const { return extra[1] || extra[2] || extra[3] || extra[4]; }
+  bool varies_model() const {
+    for (Parameter p : kScanParameters) {
+      if (info(p).kind == ParameterKind::model && extra_axis(p)) return true;
+    }
+    return false;
+  }
 };
 
 } // namespace slipwalk

@@ -35,21 +35,4 @@ inline std::string check_range(double value, double low, double high, std::strin
   return text;
 }
 
-/// "<what> must be at least 1 and at most kMaxThreads, got <threads>", or an empty string.
-inline std::string check_thread_count(int threads, std::string_view what) {
-  if (threads >= 1 && threads <= kMaxThreads) return {};
-  return std::string(what) + " must be at least 1 and at most " + std::to_string(kMaxThreads) + ", got " +
-         std::to_string(threads);
-}
-
-/// A problem with an RK4 step `dt` [s] named `what` (its range: [kMinTimeStep, kMaxTimeStep]).
-inline std::string check_time_step(double dt, std::string_view what) {
-  return check_range(dt, kMinTimeStep, kMaxTimeStep, what, "s");
-}
-
-/// A problem with a stride-time limit [s] (its range: [kMinStrideTime, kMaxStrideTime]).
-inline std::string check_stride_time(double max_stride_time) {
-  return check_range(max_stride_time, kMinStrideTime, kMaxStrideTime, "max stride time", "s");
-}
-
 } // namespace slipwalk

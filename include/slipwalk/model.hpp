@@ -35,16 +35,6 @@ struct ModelParameters {
   double gravity = 9.81;      ///< g [m/s^2]
 };
 
-/// A problem with the parameters in one line, or an empty string when they are valid.
-inline std::string validate(const ModelParameters& p) {
-  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
-  if (!positive(p.mass)) return "mass must be positive and finite";
-  if (!positive(p.stiffness)) return "stiffness must be positive and finite";
-  if (!positive(p.leg_length)) return "leg length must be positive and finite";
-  if (!(p.gravity >= 0.0 && std::isfinite(p.gravity))) return "gravity must be non-negative and finite";
-  return {};
-}
-
 /// Position and velocity of the point mass; also used for its time derivative.
 template <class T = double>
 struct State {

@@ -53,9 +53,9 @@ inline std::string validate(const ScanSpec& s) {
     return {};
   };
   if (std::string problem = validate(s.model); !problem.empty()) return problem;
-  for (const ScanParameterInfo& p : kScanParameters) {
-    if (const Axis* a = s.grid.axis(p.parameter)) {
-      if (std::string problem = axis(*a, p.name); !problem.empty()) return problem;
+  for (Parameter p : kScanParameters) {
+    if (const Axis* a = s.grid.axis(p)) {
+      if (std::string problem = axis(*a, parameter_name(p)); !problem.empty()) return problem;
     }
   }
   if (!s.grid.checked_size()) {
@@ -80,12 +80,12 @@ inline std::string validate(const ScanSpec& s) {
     m = s.grid.model_at(g, m);
     if (std::string problem = validate(m); !problem.empty()) return problem + " (on an axis of the grid)";
   }
-  for (const auto& [dt, name] : {std::pair{s.dt, "dt"}, std::pair{s.survival_dt, "survival dt"}}) {
-    if (std::string problem = check_time_step(dt, name); !problem.empty()) return problem;
+  for (const auto& [p, v] : {std::pair{Parameter::dt, s.dt}, std::pair{Parameter::survival_dt, s.survival_dt},
+                             std::pair{Parameter::max_stride_time, s.max_stride_time},
+                             std::pair{Parameter::strides, double(s.strides)},
+                             std::pair{Parameter::survival_steps, double(s.survival_steps)}}) {
+    if (std::string problem = check_parameter(p, v); !problem.empty()) return problem;
   }
-  if (std::string problem = check_stride_time(s.max_stride_time); !problem.empty()) return problem;
-  if (s.strides < 1 || s.strides > 100) return "strides must be between 1 and 100";
-  if (s.survival_steps < 0 || s.survival_steps > 100) return "survival steps must be between 0 and 100";
   return {};
 }
 

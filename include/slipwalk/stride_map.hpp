@@ -237,7 +237,7 @@ constexpr std::string_view jacobian_name(JacobianMethod m) {
 struct DerivativeOptions {
   JacobianMethod method = JacobianMethod::variational;
   /// Differences: h for z [m, m/s]; for a parameter p, h max(|p|, 1) in p's units.
-  double difference_step = 1e-6;
+  double difference_step = info(Parameter::difference_step).default_value;
 };
 
 /// P(z) and its derivatives at the map point (settings, energy).
@@ -399,12 +399,13 @@ inline Eigenpairs eigenpairs(const Eigen::Matrix2d& j) {
 
 /// How Newton's method on P(z) - z runs.
 struct NewtonOptions {
-  double tolerance = 1e-10; ///< on max(|P_y - y| [m], |P_vy - vy| [m/s])
+  double tolerance = info(Parameter::tolerance).default_value; ///< on max(|P_y - y| [m], |P_vy - vy| [m/s])
   int max_iterations = 30;
   double max_step = 0.05; ///< bound on a step's largest component [m, m/s]
   /// How the Jacobian is computed (variational for RK4 walkers; differences otherwise).
   JacobianMethod jacobian = JacobianMethod::variational;
-  double difference_step = 1e-6; ///< differences: h of the Jacobian [m, m/s]
+  double difference_step =
+      info(Parameter::difference_step).default_value; ///< differences: h of the Jacobian [m, m/s]
 };
 
 /// A periodic gait, or the record of a search that did not find one.

@@ -21,13 +21,10 @@
 
 #include <slipwalk/limits.hpp>
 #include <slipwalk/model.hpp>
+#include <slipwalk/parameters.hpp>
 #include <slipwalk/walker.hpp>
 
 namespace slipwalk {
-
-/// Touchdowns one walk may take at most: a bound on its memory (a trajectory keeps about a
-/// thousand samples a step at the default dt).
-inline constexpr int kMaxWalkSteps = 10000;
 
 /// The most memory a walk's trajectory samples may take [bytes]; with its file's columns and
 /// compression, writing it needs about three times this.
@@ -73,12 +70,12 @@ inline std::string validate(const WalkSpec& s) {
     return "energy " + number(s.energy) + " J is below the " + number(needed) + " J the start needs" +
            (s.start.vy == 0.0 ? " (its potential energy)" : " (its potential energy and m vy^2 / 2)");
   }
-  if (std::string problem = check_time_step(s.dt, "dt"); !problem.empty()) return problem;
-  if (std::string problem = check_stride_time(s.max_stride_time); !problem.empty()) return problem;
-  if (s.steps < 1 || s.steps > kMaxWalkSteps) {
-    return "steps must be between 1 and " + std::to_string(kMaxWalkSteps);
+  for (const auto& [p, v] :
+       {std::pair{Parameter::dt, s.dt}, std::pair{Parameter::max_stride_time, s.max_stride_time},
+        std::pair{Parameter::steps, double(s.steps)},
+        std::pair{Parameter::sample_every, double(s.sample_every)}}) {
+    if (std::string problem = check_parameter(p, v); !problem.empty()) return problem;
   }
-  if (s.sample_every < 1) return "every must be at least 1";
   return {};
 }
 

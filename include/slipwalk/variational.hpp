@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// The variational equations of the walker: the derivatives of its state with respect to its
-/// start (y0, vy0) and to P parameters (parameters.hpp), integrated along the same RK4 steps as
+/// start (y0, vy0) and to P parameters (the map's, parameters.hpp), integrated along the same RK4 steps as
 /// the state, with the saltation at each event. One run then gives the stride map and its
 /// exact Jacobian, where central differences need four runs a column.
 ///
@@ -220,7 +220,7 @@ class Sensitivity {
       case Parameter::stiffness: dv2 = -compression * compression / p.mass; break;
       case Parameter::leg_length: dv2 = -2.0 * p.stiffness * compression / p.mass; break;
       case Parameter::gravity: dv2 = -2.0 * start.y; break;
-      case Parameter::alpha: break;
+      default: break; // alpha, and the registry's rows that are no map parameters
       }
       d(2)(2 + j) = 0.5 * dv2 * per_vx;
     }

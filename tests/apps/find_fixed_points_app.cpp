@@ -124,7 +124,7 @@ TEST_CASE("find_fixed_points refuses bad input in one line and writes nothing",
       {scan + " --energy 810 --alpha 1.2", "not both"},
       {"--energy 810 --alpha 1.2 --guess 0.9", "--guess takes Y,VY"},
       {"--energy 810 --alpha 1.2 --map-dt 0", "map dt must be positive"},
-      {"--energy 810 --alpha 1.2 --threads 0", "--threads must be at least 1"},
+      {"--energy 810 --alpha 1.2 --threads 0", "threads must be at least 1"},
   };
   for (const auto& c : cases) {
     const Run r = run(kFind + " " + c.args + " --overwrite -o " + sentinel);

@@ -81,13 +81,20 @@ TEST_CASE("gait_atlas refuses bad input in one line and touches no file", "[app]
       {" --energy 700 --alpha 1.15", "below the potential energy"},
       {" --energy 839 --alpha 1.15 --rules fancy", "unknown rule set 'fancy'"},
       {" --energy 839 --alpha 1.15 --bogus 3", "--bogus"},
-      // A difference step of 1e-17 made the Jacobian rounding noise (30 s and garbage), 10^5
-      // threads crashed libgomp, 10^9 lines ended in bad_alloc: refused as the other apps do.
+      // Every numeric setting within its registry row's range, as in every other app: a difference
+      // step of 1e-17 made rounding noise of the Jacobian (30 s and garbage), 10^5 threads crashed
+      // libgomp, and 10^9 lines ended in bad_alloc.
       {" --energy 839 --alpha 1.15 --jacobian differences --difference-step 1e-17",
        "difference step 1e-17 is below"},
+      {" --energy 839 --alpha 1.15 --difference-step 0.1", "difference step must lie in"},
       {" --energy 839 --alpha 1.15 --threads 100000",
-       "--threads must be at least 1 and at most 1024, got 100000"},
-      {" --region alpha,energy --lines 1000000000", "lines and seed_points must be from 1 to 1000"},
+       "threads must be at least 1 and at most 1024, got 100000"},
+      {" --energy 839 --alpha 1.15 --threads 0", "threads must be at least 1 and at most 1024, got 0"},
+      {" --region alpha,energy --lines 1000000000",
+       "lines must be at least 1 and at most 1000, got 1000000000"},
+      {" --region alpha,energy --seed-points 0", "seed_points must be at least 1 and at most 1000, got 0"},
+      {" --energy 839 --alpha 1.15 --map-dt 1", "map dt must lie in [1e-06, 0.01] s, got 1"},
+      {" --energy 839 --alpha 1.15 --stiffness -5", "stiffness must be positive and finite"},
   };
   for (const auto& c : cases) {
     const Run r = run(kGaitAtlas + c.args + " --overwrite -o " + sentinel);
@@ -108,9 +115,10 @@ TEST_CASE("gait_atlas refuses bad input in one line and touches no file", "[app]
     write_text(deep, key + " = 1\n");
     const std::string big = (dir / "big.toml").string();
     write_text(big, "mode = \"region\"\nlines = 100000\n");
-    for (const auto& [config, says] : {std::pair{deep, std::string("nested too deeply")},
-                                       std::pair{big, std::string("lines must be an integer from 1 to 1000")},
-                                       std::pair{dir.path().string(), std::string("is a directory")}}) {
+    for (const auto& [config, says] :
+         {std::pair{deep, std::string("nested too deeply")},
+          std::pair{big, std::string("lines must be at least 1 and at most 1000")},
+          std::pair{dir.path().string(), std::string("is a directory")}}) {
       const Run r =
           run(kGaitAtlas + " --config " + config + " --energy 839 --alpha 1.15 --overwrite -o " + sentinel);
       INFO("--config " << config << " -> exit " << r.exit_code << ", stderr: " << r.err);

@@ -132,7 +132,7 @@ TEST_CASE("Steps that would never end are refused, with their ranges in --help",
   check_refused(kScanGrid + kTiny + out + " --survival-dt 1e-308", "scan_grid", "survival dt must lie in");
 #if SLIPWALK_WITH_CVODE
   check_refused(kScanGrid + kTiny + out + " --integrator cvode --max-step 1e-300", "scan_grid",
-                "max step must lie in [1e-06, 1] s (or 0 for none), got 1e-300");
+                "max step must lie in [1e-06, 1] s, got 1e-300");
   check_refused(kFind + " --energy 839 --alpha 1.068 --integrator cvode --rtol 1e-300", "find_fixed_points",
                 "rtol must lie in [1e-15, 0.01]");
 #endif
@@ -165,9 +165,9 @@ TEST_CASE("Hostile option values are refused in one short line", "[app][bad-inpu
   check_refused("timeout 60 " + kWalk + " '' --steps 30", "walk", "argument 1 is empty");
   check_refused("timeout 60 " + kWalk + kStable + " --rules seed ''", "walk", "argument 9 is empty");
   check_refused(kFind + " --energy 839 --alpha 1.068 --threads 100000", "find_fixed_points",
-                "--threads must be at least 1 and at most 1024, got 100000");
+                "threads must be at least 1 and at most 1024, got 100000");
   check_refused(kScanGrid + kTiny + " -o " + (dir / "o.h5").string() + " --threads 100000", "scan_grid",
-                "--threads must be at least 1 and at most 1024");
+                "threads must be at least 1 and at most 1024");
   check_refused(kFind + " --energy 839 --alpha 1.068 --guess nan,nan", "find_fixed_points",
                 "--guess 'nan,nan': Y must lie in (0, l0] m and VY be finite");
   // 1e-17 made every difference zero: lambda = 0, "stable", for a gait with |lambda| = 1.118.

@@ -78,7 +78,7 @@ TEST_CASE("scan_grid refuses bad input in one line and touches no file", "[app][
       {"--config " + (dir / "unknown_key.toml").string(), "unknown_key.toml:2: unknown key strids"},
       {"--config " + (dir / "malformed.toml").string(), "malformed.toml:2: malformed TOML"},
       {"--config " + (dir / "missing.toml").string(), "missing.toml cannot be read"},
-      {"--threads 0", "--threads must be at least 1"},
+      {"--threads 0", "threads must be at least 1"},
       {"--rules fancy", "unknown rule set 'fancy'"},
   };
   for (const auto& c : cases) {

@@ -201,7 +201,7 @@ TEST_CASE("walk refuses bad input in one line and touches no file", "[app][walk]
       {kStable + " --mass 0", "mass must be positive"},
       {kStable + " --stiffness -14000", "stiffness must be positive"},
       {kStable + " --leg-length 0", "leg length must be positive"},
-      {kStable + " --steps 0", "steps must be between 1 and"},
+      {kStable + " --steps 0", "steps must be at least 1 and at most"},
       {kStable + " --every 0", "every must be at least 1"},
       {kStable + " --rules fancy", "unknown rule set 'fancy'"},
       {kStable + " --bogus 3", "--bogus"},

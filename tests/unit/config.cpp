@@ -67,16 +67,16 @@ TEST_CASE("Any scan parameter is fixed or an axis in the experiment file, and re
   CHECK(s.grid.energy.max == 839.0);
   CHECK(s.grid.energy.count == 1);
   CHECK(s.grid.y0_absolute);
-  REQUIRE(s.grid.extra[0]);
-  CHECK(s.grid.extra[0]->count == 40);
-  CHECK(s.grid.extra[0]->min == -0.5);
-  REQUIRE(s.grid.extra[1]);
-  CHECK(s.grid.extra[1]->max == 3e4);
-  CHECK(!s.grid.extra[2]);
+  REQUIRE(s.grid.extra_axis(Parameter::vy0));
+  CHECK(s.grid.extra_axis(Parameter::vy0)->count == 40);
+  CHECK(s.grid.extra_axis(Parameter::vy0)->min == -0.5);
+  REQUIRE(s.grid.extra_axis(Parameter::stiffness));
+  CHECK(s.grid.extra_axis(Parameter::stiffness)->max == 3e4);
+  CHECK(!s.grid.extra_axis(Parameter::mass));
   CHECK(s.grid.size() == 1 * 30 * 25 * 40 * 5);
   const ScanSpec back = parse_scan_config(to_toml(s), "t");
   CHECK(to_toml(back) == to_toml(s));
-  CHECK(back.grid.extra[0]->max == 0.5);
+  CHECK(back.grid.extra_axis(Parameter::vy0)->max == 0.5);
   CHECK(back.grid.y0_absolute);
   // A fixed vy0 is a number; the seed's text has none.
   CHECK(parse_scan_config("vy0 = 0.125\n", "t").grid.vy0 == 0.125);

@@ -46,28 +46,30 @@ TEST_CASE("Flat index round-trips in C order over energy then alpha then y0_inde
   }
 }
 
-TEST_CASE("Extra axes follow y0 in the flat index, in kScanParameters' order", "[grid]") {
+TEST_CASE("Extra axes follow y0 in the flat index, in the registry's scan order", "[grid]") {
   Grid g;
   g.energy.count = 2;
   g.alpha.count = 3;
   g.y0_fraction.count = 2;
-  g.extra[1] = slipwalk::Axis{10000.0, 20000.0, 4}; // stiffness
-  g.extra[4] = slipwalk::Axis{9.0, 10.0, 5};        // gravity
+  g.extra_axis(slipwalk::Parameter::stiffness) = slipwalk::Axis{10000.0, 20000.0, 4};
+  g.extra_axis(slipwalk::Parameter::gravity) = slipwalk::Axis{9.0, 10.0, 5};
   REQUIRE(g.size() == 2 * 3 * 2 * 4 * 5);
   for (std::int64_t n = 0; n < g.size(); ++n) {
     const slipwalk::GridIndex i = g.unflat(n);
     REQUIRE(g.flat(i) == n);
     // Gravity varies fastest, then stiffness, then y0.
-    REQUIRE(i.extra[4] == n % 5);
-    REQUIRE(i.extra[1] == (n / 5) % 4);
+    const int k = i.extra[std::size_t(slipwalk::extra_index(slipwalk::Parameter::stiffness))];
+    const int gravity = i.extra[std::size_t(slipwalk::extra_index(slipwalk::Parameter::gravity))];
+    REQUIRE(gravity == n % 5);
+    REQUIRE(k == (n / 5) % 4);
     REQUIRE(i.y0 == (n / 20) % 2);
     const slipwalk::ModelParameters m = g.model_at(i, {});
-    REQUIRE(m.stiffness == 10000.0 + i.extra[1] * 2500.0);
-    REQUIRE(m.gravity == 9.0 + i.extra[4] * 0.2);
+    REQUIRE(m.stiffness == 10000.0 + k * 2500.0);
+    REQUIRE(m.gravity == 9.0 + gravity * 0.2);
     REQUIRE(m.mass == 80.0);
   }
   // A product of counts beyond 2^50 is no size at all.
-  g.extra[0] = slipwalk::Axis{0.0, 1.0, 1 << 30};
-  g.extra[2] = slipwalk::Axis{1.0, 2.0, 1 << 30};
+  g.extra_axis(slipwalk::Parameter::vy0) = slipwalk::Axis{0.0, 1.0, 1 << 30};
+  g.extra_axis(slipwalk::Parameter::mass) = slipwalk::Axis{1.0, 2.0, 1 << 30};
   CHECK(!g.checked_size());
 }

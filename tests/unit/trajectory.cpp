@@ -102,7 +102,7 @@ TEST_CASE("validate(WalkSpec) names each bad field", "[trajectory][validate]") {
   CHECK_THAT(problem([](WalkSpec& s) { s.energy = NAN; }), Contains("energy must be finite"));
   CHECK_THAT(problem([](WalkSpec& s) { s.model.mass = -80.0; }), Contains("mass must be positive"));
   CHECK_THAT(problem([](WalkSpec& s) { s.model.leg_length = 0.0; }), Contains("leg length must be positive"));
-  CHECK_THAT(problem([](WalkSpec& s) { s.steps = 0; }), Contains("steps must be between 1 and"));
+  CHECK_THAT(problem([](WalkSpec& s) { s.steps = 0; }), Contains("steps must be at least 1 and at most"));
   CHECK_THAT(problem([](WalkSpec& s) { s.sample_every = 0; }), Contains("every must be at least 1"));
   // The energy exactly at the start's potential is a start with vx = 0; one ulp below is not.
   WalkSpec s = stable_example(10);

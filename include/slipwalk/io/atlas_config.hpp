@@ -42,8 +42,8 @@ struct AtlasSpec {
   Parameter vary = Parameter::alpha;
   std::array<Parameter, 2> region{Parameter::alpha, Parameter::energy};
   std::array<ParameterRange, kParameterCount> ranges = default_ranges();
-  int lines = 5;
-  int seed_points = 8;
+  int lines = int(info(Parameter::lines).default_value);
+  int seed_points = int(info(Parameter::seed_points).default_value);
   DerivativeOptions derivatives;
 };
 

@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <memory>
 
+#include <slipwalk/parameters.hpp>
 #include <slipwalk/phase_machine.hpp>
 
 namespace slipwalk {
@@ -28,8 +29,8 @@ namespace slipwalk {
 /// CVODE's settings. Each step's local error estimate stays below
 /// relative_tolerance |y_i| + absolute_tolerance in every component i of (x, y, vx, vy).
 struct CvodeOptions {
-  double relative_tolerance = 1e-10; ///< rtol
-  double absolute_tolerance = 1e-12; ///< atol [m, m/s]
+  double relative_tolerance = info(Parameter::rtol).default_value; ///< rtol
+  double absolute_tolerance = info(Parameter::atol).default_value; ///< atol [m, m/s]
   /// Largest step [s], 0 for none. CVODE samples the right-hand side and the guards' signs at
   /// its steps only. In a seed-rule flight the solution is a parabola, the error estimate
   /// vanishes and the steps grow until one crosses a whole stance (the clipped leg's force is

@@ -39,6 +39,11 @@ double map_accuracy(const Integrator& integrator, double map_dt);
 /// rather than rounding noise (a step of 1e-17 gave lambda = 0, "stable", for |lambda| = 1.118).
 std::string validate_difference_step(const Integrator& integrator, double map_dt, double h);
 
+/// validate_difference_step for a map differentiated as `derivatives` says (by differences), or
+/// an empty string: what every app and Python check before they differentiate.
+std::string validate_jacobian(const Integrator& integrator, double map_dt,
+                              const DerivativeOptions& derivatives);
+
 /// "rk4 dt <dt> s" or "cvode rtol <rtol> atol <atol>[ max step <h> s]", for reports; `dt` [s]
 /// is RK4's step.
 std::string describe(const Integrator& integrator, double dt);
