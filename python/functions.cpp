@@ -64,7 +64,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 class Threads {
  public:
   explicit Threads(std::optional<int> threads) {
-    if (threads) check(check_thread_count(*threads, "threads"));
+    if (threads) check(check_parameter(Parameter::threads, *threads));
 #ifdef _OPENMP
     if (threads) omp_set_num_threads(*threads);
 #endif
@@ -157,8 +157,7 @@ StrideResult stride_map(double energy, double alpha, double y, double vy, double
   if (derivatives) {
     choose_jacobian(newton, Integrator{}, jacobian_method, difference_step);
     check(validate_point_search(settings, energy, newton));
-    if (newton.jacobian == JacobianMethod::differences)
-      check(validate_difference_step(Integrator{}, dt, newton.difference_step));
+    check(validate_jacobian(Integrator{}, dt, {newton.jacobian, newton.difference_step}));
   }
   StrideResult r;
   py::gil_scoped_release unlocked;
@@ -195,8 +194,7 @@ py::object fixed_points(double energy, double alpha, double dt, const std::strin
   newton.tolerance = tolerance;
   choose_jacobian(newton, Integrator{}, jacobian_method, difference_step);
   check(validate_point_search(map, energy, newton));
-  if (newton.jacobian == JacobianMethod::differences)
-    check(validate_difference_step(Integrator{}, dt, newton.difference_step));
+  check(validate_jacobian(Integrator{}, dt, {newton.jacobian, newton.difference_step}));
   PointSearch search;
   for (const auto& [y, vy] : guesses) search.guesses.push_back({y, vy});
   const Threads team(threads);
@@ -224,13 +222,33 @@ py::object open_scan(const std::string& path) {
   return py::module_::import("xarray").attr("open_dataset")(path, py::arg("engine") = "netcdf4");
 }
 
-py::object scan(const std::tuple<double, double, int>& energy, const std::tuple<double, double, int>& alpha,
-                const std::tuple<double, double, int>& y0_fraction, int strides, double dt,
+py::object scan(const std::array<std::optional<ScanAxis>, kScanAxes>& axes, int strides, double dt,
                 int survival_steps, double survival_dt, double max_stride_time, const std::string& rules,
                 const ModelParameters& model, bool locate_events, std::optional<int> threads) {
   ScanSpec spec;
   spec.model = model;
-  spec.grid = {axis(energy), axis(alpha), axis(y0_fraction)};
+  // As scan_grid's --<flag>-min, -max and -count make an axis and --<flag> fixes a value.
+  for (std::size_t i = 0; i < axes.size(); ++i) {
+    if (!axes[i]) continue;
+    const Parameter p = kScanParameters[i];
+    const bool seed_axis = extra_index(p) < 0;
+    if (const auto* a = std::get_if<std::tuple<double, double, int>>(&*axes[i])) {
+      if (seed_axis) {
+        *spec.grid.axis(p) = axis(*a);
+      } else {
+        spec.grid.extra_axis(p) = axis(*a);
+      }
+      continue;
+    }
+    const double v = std::get<double>(*axes[i]);
+    if (seed_axis) {
+      *spec.grid.axis(p) = {v, v, 1};
+    } else if (p == Parameter::vy0) {
+      spec.grid.vy0 = v;
+    } else {
+      model_field(spec.model, p) = v;
+    }
+  }
   spec.rules = parse_rules(rules);
   spec.strides = strides;
   spec.dt = dt;

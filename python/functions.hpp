@@ -8,14 +8,17 @@
 #include <pybind11/pybind11.h>
 
 #include <Eigen/Core>
+#include <array>
 
 #include <locale.h>
 #include <optional>
 #include <string>
 #include <tuple>
 #include <utility>
+#include <variant>
 #include <vector>
 
+#include <slipwalk/grid.hpp>
 #include <slipwalk/model.hpp>
 #include <slipwalk/stride_map.hpp>
 
@@ -79,10 +82,12 @@ pybind11::object fixed_points(double energy, double alpha, double dt, const std:
                               const std::vector<std::pair<double, double>>& guesses,
                               std::optional<int> threads, bool records);
 
-/// `scan_grid`: the Dataset of scan.h5. Ctrl-C raises KeyboardInterrupt.
-pybind11::object scan(const std::tuple<double, double, int>& energy,
-                      const std::tuple<double, double, int>& alpha,
-                      const std::tuple<double, double, int>& y0_fraction, int strides, double dt,
+/// One of scan()'s axes: (min, max, count), or a fixed value.
+using ScanAxis = std::variant<std::tuple<double, double, int>, double>;
+
+/// `scan_grid`: the Dataset of scan.h5; `axes` in kScanParameters' order, each unset one at its
+/// default (the model's value, vy0 0). Ctrl-C raises KeyboardInterrupt.
+pybind11::object scan(const std::array<std::optional<ScanAxis>, kScanAxes>& axes, int strides, double dt,
                       int survival_steps, double survival_dt, double max_stride_time,
                       const std::string& rules, const ModelParameters& model, bool locate_events,
                       std::optional<int> threads);

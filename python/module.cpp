@@ -41,6 +41,22 @@ the horizontal. Bad arguments raise slipwalk.Error, a ValueError, with the execu
   m.attr("__version__") = SLIPWALK_VERSION_STRING;
   py::register_exception<Error>(m, "Error", PyExc_ValueError);
   m.attr("RULE_SETS") = py::make_tuple(rules_name(Rules::physical), rules_name(Rules::seed));
+  // The parameter registry, by name: what the command lines, files and this module call each.
+  py::dict parameters;
+  for (const ParameterInfo& r : kRegistry) {
+    const char* kinds[] = {"model", "start state", "setting"};
+    py::dict row;
+    row["flag"] = "--" + std::string(r.flag);
+    row["units"] = std::string(r.units);
+    row["long_name"] = std::string(r.long_name);
+    row["default"] = r.default_value;
+    row["integer"] = r.integer;
+    row["kind"] = kinds[static_cast<int>(r.kind)];
+    row["map_parameter"] = r.on_map_point();
+    row["scan_axis"] = r.scan_axis >= 0;
+    parameters[py::str(std::string(r.name))] = row;
+  }
+  m.attr("PARAMETERS") = parameters;
 
   const ModelParameters model;
   py::class_<ModelParameters>(m, "Model", "Fixed parameters of the model; defaults are the seed's.")
@@ -157,19 +173,40 @@ Returns an xarray.Dataset with the variables and attributes of fixed_points.h5 i
 of dicts with the same fields.)");
 
   const ScanSpec scan_defaults;
-  m.def("scan", &InCLocale<&scan>::call, py::arg("energy") = as_tuple(scan_defaults.grid.energy),
-        py::arg("alpha") = as_tuple(scan_defaults.grid.alpha),
-        py::arg("y0_fraction") = as_tuple(scan_defaults.grid.y0_fraction),
-        py::arg("strides") = scan_defaults.strides, py::arg("dt") = scan_defaults.dt,
-        py::arg("survival_steps") = scan_defaults.survival_steps,
-        py::arg("survival_dt") = scan_defaults.survival_dt,
-        py::arg("max_stride_time") = scan_defaults.max_stride_time,
-        py::arg("rules") = std::string(rules_name(scan_defaults.rules)), py::arg("model") = model,
-        py::arg("locate_events") = scan_defaults.locate_events, py::arg("threads") = py::none(),
-        R"(A scan of the walker over (energy, alpha, y0) as scan_grid runs it; by default the seed's.
+  // The axes after the seed's three keep the positions of the arguments before them.
+  const auto name = [](Parameter p) { return info(p).name.data(); }; // the rows' names are literals
+  m.def(
+      "scan",
+      [](const ScanAxis& energy, const ScanAxis& alpha, const ScanAxis& y0_fraction, int strides, double dt,
+         int survival_steps, double survival_dt, double max_stride_time, const std::string& rules,
+         const ModelParameters& model, bool locate_events, std::optional<int> threads,
+         const std::optional<ScanAxis>& vy0, const std::optional<ScanAxis>& stiffness,
+         const std::optional<ScanAxis>& mass, const std::optional<ScanAxis>& leg_length,
+         const std::optional<ScanAxis>& gravity) {
+        const CLocale c;
+        return scan({energy, alpha, y0_fraction, vy0, stiffness, mass, leg_length, gravity}, strides, dt,
+                    survival_steps, survival_dt, max_stride_time, rules, model, locate_events, threads);
+      },
+      py::arg("energy") = as_tuple(scan_defaults.grid.energy),
+      py::arg("alpha") = as_tuple(scan_defaults.grid.alpha),
+      py::arg("y0_fraction") = as_tuple(scan_defaults.grid.y0_fraction),
+      py::arg("strides") = scan_defaults.strides, py::arg("dt") = scan_defaults.dt,
+      py::arg("survival_steps") = scan_defaults.survival_steps,
+      py::arg("survival_dt") = scan_defaults.survival_dt,
+      py::arg("max_stride_time") = scan_defaults.max_stride_time,
+      py::arg("rules") = std::string(rules_name(scan_defaults.rules)), py::arg("model") = model,
+      py::arg("locate_events") = scan_defaults.locate_events, py::arg("threads") = py::none(),
+      py::arg(name(Parameter::vy0)) = py::none(), py::arg(name(Parameter::stiffness)) = py::none(),
+      py::arg(name(Parameter::mass)) = py::none(), py::arg(name(Parameter::leg_length)) = py::none(),
+      py::arg(name(Parameter::gravity)) = py::none(),
+      R"(A scan of the walker over (energy, alpha, y0) as scan_grid runs it; by default the seed's;
+and over any of vy0, stiffness, mass, leg_length and gravity besides, as scan_grid takes them.
 
 Each axis is (min, max, count): the left ends of `count` equal subdivisions of [min, max];
-energy [J], alpha [rad], y0_fraction as fractions of [l0 sin(alpha), l0]. Each configuration
+energy [J], alpha [rad], y0_fraction as fractions of [l0 sin(alpha), l0], vy0 [m/s] and the
+model's parameters in their units (stiffness [N/m], mass [kg], leg_length [m], gravity [m/s^2]).
+A number instead fixes the parameter (scan_grid's --energy, --vy0, --stiffness, ...): a model
+parameter so given overrides model's. Each configuration
 walks `strides` strides from its VLO at RK4 step dt [s]; those that complete them get the
 survival test (touchdowns survived, up to survival_steps, at survival_dt [s]).
 locate_events=False takes events at the end of the first step past their guard, as the seed

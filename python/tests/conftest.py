@@ -1,6 +1,6 @@
 """Shared pieces of the module's pytest suite: the executables it compares with (their paths in
 the environment, as ctest sets them: SLIPWALK_SCAN_GRID, SLIPWALK_FIND_FIXED_POINTS,
-SLIPWALK_WALK), their one-line errors, and the comparison of a Python result with a file.
+SLIPWALK_WALK, SLIPWALK_GAIT_ATLAS), their one-line errors, and the comparison of a Python result with a file.
 """
 import os
 import subprocess
@@ -10,6 +10,7 @@ import xarray as xr
 SCAN_GRID = os.environ["SLIPWALK_SCAN_GRID"]
 FIND_FIXED_POINTS = os.environ["SLIPWALK_FIND_FIXED_POINTS"]
 WALK = os.environ["SLIPWALK_WALK"]
+GAIT_ATLAS = os.environ["SLIPWALK_GAIT_ATLAS"]
 
 # Attributes that say when, how fast and by what a result was made: they differ between a file
 # and a Python result of the same content (git_revision too, between two builds of one tree).

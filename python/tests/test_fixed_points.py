@@ -74,6 +74,7 @@ def test_a_guess():
     # A step of 1e-17 made the Jacobian rounding noise: the unstable gait (|lambda| 1.118) "stable".
     (dict(energy=839, alpha=1.068, jacobian_method="differences", difference_step=1e-17),
      ["--energy", 839, "--alpha", 1.068, "--jacobian", "differences", "--difference-step", 1e-17]),
+    (dict(energy=839, alpha=1.068, threads=100000), ["--energy", 839, "--alpha", 1.068, "--threads", 100000]),
 ])
 def test_bad_input_raises_the_executables_message(python, app):
     with pytest.raises(ValueError) as raised:

@@ -81,11 +81,17 @@ def test_bad_input_raises_the_executables_message(python, app):
     assert str(raised.value) == app_error(SCAN_GRID, *app)
 
 
-@pytest.mark.parametrize("threads", [-2, 0, 1025])
+@pytest.mark.parametrize("threads", [-2, 0])
 def test_bad_thread_count(threads):
-    # 1025 threads killed the interpreter in libgomp; the apps' bound holds here too.
     with pytest.raises(ValueError, match=f"threads must be at least 1 and at most 1024, got {threads}"):
         slipwalk.scan(**GRID, threads=threads)
+
+
+def test_too_many_threads_raise_the_executables_message():
+    # 1025 threads killed the interpreter in libgomp; every app and Python share one bound.
+    with pytest.raises(ValueError) as raised:
+        slipwalk.scan(**GRID, threads=1025)
+    assert str(raised.value) == app_error(SCAN_GRID, "--threads", 1025)
 
 
 CHILD = """

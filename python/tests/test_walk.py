@@ -49,6 +49,10 @@ def test_any_start_state():
     (dict(energy=839, alpha=1.068, steps=0), ["--energy", 839, "--alpha", 1.068, "--y0", 0.995, "--steps", 0]),
     (dict(energy=839, alpha=1.068, rules="sideways"),
      ["--energy", 839, "--alpha", 1.068, "--y0", 0.995, "--rules", "sideways"]),
+    # A trajectory beyond the walk's memory bound is refused up front, as the app refuses it
+    # (10000 steps at dt 1e-6 reached 2 GB before a MemoryError).
+    (dict(energy=839, alpha=1.068, steps=10000, dt=1e-6, trajectory=True),
+     ["--energy", 839, "--alpha", 1.068, "--y0", 0.995, "--steps", 10000, "--dt", 1e-6, "-o", "unwritten.h5"]),
 ])
 def test_bad_input_raises_the_executables_message(python, app):
     with pytest.raises(ValueError) as raised:
