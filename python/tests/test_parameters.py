@@ -1,7 +1,6 @@
 """The parameter registry (slipwalk.PARAMETERS) against every app: each row offered on the
 command lines where it applies, written into the files with its units, one `[model]` table read
 alike by every app that reads an experiment file, and Python's scan() taking every scan axis."""
-import h5py
 import pytest
 
 import slipwalk
@@ -58,10 +57,10 @@ def test_the_scan_file_writes_each_axis_with_its_units(tmp_path, name):
     path = tmp_path / "axis.h5"
     run_app(SCAN_GRID, *TINY, f"{row['flag']}-min", low, f"{row['flag']}-max", high, f"{row['flag']}-count", 2,
             "-o", path)
-    with h5py.File(path, "r") as f:
-        assert f[name].attrs["units"].decode() == row["units"]
-        assert f[name].attrs["long_name"].decode() == row["long_name"]
-        assert f[name].shape == (2,)
+    ds = open_file(path)
+    assert ds[name].attrs["units"] == row["units"]
+    assert ds[name].attrs["long_name"] == row["long_name"]
+    assert ds.sizes[name] == 2
 
 
 def test_one_model_table_is_read_alike_by_every_app_that_reads_an_experiment_file(tmp_path):
@@ -70,8 +69,7 @@ def test_one_model_table_is_read_alike_by_every_app_that_reads_an_experiment_fil
     config.write_text("[model]\n" + "".join(f"{k} = {v}\n" for k, v in model.items()))
     scan = tmp_path / "scan.h5"
     run_app(SCAN_GRID, "--config", config, *TINY, "-o", scan)
-    with h5py.File(scan, "r") as f:
-        assert {k: f.attrs[k] for k in model} == model
+    assert {k: float(open_file(scan).attrs[k]) for k in model} == model
     # gait_atlas reads the same table: the least energy it asks of a start depends on every
     # model parameter, and is the one find_fixed_points asks with that model on its command line.
     flags = [x for k, v in model.items() for x in (slipwalk.PARAMETERS[k]["flag"], v)]
