@@ -79,7 +79,7 @@ struct Grid {
     case Parameter::alpha: return &alpha;
     case Parameter::y0: return &y0_fraction;
     default: {
-      const auto& a = extra[std::size_t(extra_index(p))];
+      const auto& a = extra.at(std::size_t(extra_index(p)));
       return a ? &*a : nullptr;
     }
     }
@@ -87,9 +87,10 @@ struct Grid {
 
   Axis* axis(Parameter p) { return const_cast<Axis*>(static_cast<const Grid&>(*this).axis(p)); }
 
-  /// The optional axis of vy0 or a model parameter `p`: absent where it is fixed.
-  std::optional<Axis>& extra_axis(Parameter p) { return extra[std::size_t(extra_index(p))]; }
-  const std::optional<Axis>& extra_axis(Parameter p) const { return extra[std::size_t(extra_index(p))]; }
+  /// The optional axis of vy0 or a model parameter `p`: absent where it is fixed (for any other
+  /// `p`, std::out_of_range).
+  std::optional<Axis>& extra_axis(Parameter p) { return extra.at(std::size_t(extra_index(p))); }
+  const std::optional<Axis>& extra_axis(Parameter p) const { return extra.at(std::size_t(extra_index(p))); }
 
   /// The number of configurations, or nullopt where it exceeds kMaxGridSize (or a count is not
   /// positive).
