@@ -203,13 +203,12 @@ std::string validate(const AtlasSpec& s) {
   for (const auto& [p, v] :
        {std::pair{Parameter::map_dt, s.settings.dt}, std::pair{Parameter::energy, s.energy},
         std::pair{Parameter::alpha, s.settings.touchdown_angle}, std::pair{Parameter::lines, double(s.lines)},
-        std::pair{Parameter::seed_points, double(s.seed_points)}}) {
+        std::pair{Parameter::seed_points, double(s.seed_points)},
+        std::pair{Parameter::difference_step, s.derivatives.difference_step}}) {
     if (std::string problem = check_parameter(p, v); !problem.empty()) return problem;
   }
   if (std::string problem = validate_jacobian(Integrator{}, s.settings.dt, s.derivatives); !problem.empty())
     return problem;
-  if (!(s.derivatives.difference_step > 0.0 && std::isfinite(s.derivatives.difference_step)))
-    return "difference step must be positive and finite";
   for (Parameter p : kParameters) {
     const ParameterRange& r = s.ranges[index_of(p)];
     const std::string name(parameter_name(p));
