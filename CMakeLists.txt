@@ -45,6 +45,7 @@ endif()
 if(SLIPWALK_BUILD_IO)
   find_package(HDF5 REQUIRED COMPONENTS C HL)
   find_package(tomlplusplus 3 REQUIRED CONFIG)
+  find_package(nlohmann_json 3 REQUIRED CONFIG) # the JSON of --json, in src/ only
   # The CVODE cross-check is optional: on where SUNDIALS is found. We link only its serial
   # targets; Debian's config also declares PETSc and hypre targets that name MPI::MPI_C without
   # finding MPI, which is harmless as long as nothing links them.

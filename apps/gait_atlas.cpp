@@ -1,6 +1,5 @@
 // gait_atlas: families of periodic gaits by continuation, their bifurcations, and the curves in a
 // parameter plane that bound the regions of stable walking.
-#include <chrono>
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -46,35 +45,6 @@ void apply_range(AtlasSpec& spec, const std::string& text) {
   const auto [low, high] = split_pair(bounds, ',', "--range takes NAME=MIN,MAX");
   ParameterRange& r = spec.ranges[index_of(parse_parameter_name(name))];
   r = {parse_number(low, "--range " + name), parse_number(high, "--range " + name)};
-}
-
-/// The starting gaits of families mode: Newton from `start` if given, else every fixed point
-/// the point search finds at the spec's map point.
-std::vector<AtlasSeed> families_seeds(const AtlasSpec& spec, const std::string& start) {
-  if (const std::string problem = validate_point_search(spec.settings, spec.energy, NewtonOptions{});
-      !problem.empty()) {
-    throw Error(problem);
-  }
-  std::vector<AtlasSeed> seeds;
-  if (!start.empty()) {
-    const auto [y, vy] = split_pair(start, ',', "--start takes Y,VY (two numbers)");
-    const VloState z{parse_number(y, "--start"), parse_number(vy, "--start")};
-    const FixedPoint fp = refine_fixed_point(spec.settings, spec.energy, z);
-    if (!fp.converged) {
-      throw Error("--start " + start +
-                  " is not near a fixed point: Newton from it does not converge (stride " +
-                  std::string(status_name(fp.status)) + ", residual " + std::to_string(fp.residual) + ")");
-    }
-    seeds.push_back({spec.settings, spec.energy, fp.z});
-    return seeds;
-  }
-  for (const FixedPoint& g : fixed_points_at(spec.settings, spec.energy))
-    seeds.push_back({spec.settings, spec.energy, g.z});
-  if (seeds.empty()) {
-    throw Error("no fixed point at energy " + std::to_string(spec.energy) + " J, alpha " +
-                std::to_string(spec.settings.touchdown_angle) + " rad: no family to follow");
-  }
-  return seeds;
 }
 
 } // namespace
@@ -155,34 +125,22 @@ int main(int argc, char** argv) {
     if (!output.empty()) check_output_path(output, overwrite, {config_path});
     install_interrupt_handler();
 
-    const auto begin = std::chrono::steady_clock::now();
-    AtlasReport report;
-    report.spec = spec;
-    const AtlasOptions options = atlas_options(spec);
-    std::vector<AtlasSeed> seeds;
-    if (spec.mode == "region") {
-      seeds = region_seeds(spec.settings, spec.energy, region_box(spec), options);
-    } else {
-      seeds = families_seeds(spec, start);
+    std::optional<VloState> start_state;
+    if (!start.empty()) {
+      const auto [y, vy] = split_pair(start, ',', "--start takes Y,VY (two numbers)");
+      start_state = VloState{parse_number(y, "--start"), parse_number(vy, "--start")};
     }
-    report.seeds = seeds.size();
     // Each stage's progress line, made when the stage knows its total.
     std::optional<Progress> progress;
-    const auto stage = [&](const char* label) {
+    const AtlasReport report = make_atlas_report(spec, start_state, [&](const char* label) -> AtlasProgress {
+      if (progress) progress->finish();
+      progress.reset();
       return [&, label](std::int64_t done, std::int64_t total) {
         if (!progress) progress.emplace(std::string("gait_atlas: ") + label, total, !quiet);
         return (*progress)(done);
       };
-    };
-    report.atlas.families = follow_families(seeds, options, stage("families"));
+    });
     if (progress) progress->finish();
-    progress.reset();
-    if (spec.mode == "region" && !interrupted()) {
-      report.atlas.curves = follow_boundaries(report.atlas.families, spec.settings, region_box(spec),
-                                              options.curve, stage("curves"));
-      if (progress) progress->finish();
-    }
-    report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     if (interrupted()) {
       std::fprintf(stderr, "gait_atlas: interrupted; no output written\n");
       return 130;

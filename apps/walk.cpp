@@ -41,9 +41,13 @@ int main(int argc, char** argv) {
   WalkCommand command;
   if (const int code = parse_walk_command(argc, argv, command); code >= 0) return code;
   return run_reporting("walk", [&] {
-    const WalkResult result = run_walk(command.spec, !command.output.empty());
-    print_header(command.spec);
-    print_vlos(result);
+    const WalkResult result = run_walk(command.spec, !command.output.empty() || command.json);
+    if (command.json) {
+      std::fputs(walk_json(result).c_str(), stdout);
+    } else {
+      print_header(command.spec);
+      print_vlos(result);
+    }
     if (command.output.empty()) return 0;
     // The table is out whatever becomes of the file.
     std::fflush(stdout);
@@ -53,8 +57,10 @@ int main(int argc, char** argv) {
     write_walk_file(pending.temporary(), command.spec, result, make_provenance("walk", argc, argv));
     if (interrupted()) throw Interrupted();
     pending.commit();
-    std::printf("wrote %s: %zu samples, %zu events\n", command.output.c_str(), result.samples.size(),
-                result.events.size());
+    if (!command.json) {
+      std::printf("wrote %s: %zu samples, %zu events\n", command.output.c_str(), result.samples.size(),
+                  result.events.size());
+    }
     return 0;
   });
 }

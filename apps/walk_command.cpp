@@ -41,9 +41,12 @@ int parse_walk_command(int argc, const char* const* argv, WalkCommand& command) 
   add_model_options(app, o, [](WalkSpec& s) -> ModelParameters& { return s.model; });
   app.add_option("-o,--output", command.output, "trajectory file (HDF5); none by default");
   app.add_flag("--overwrite", command.overwrite, "replace the output file if it exists");
-  app.add_option("--every", spec.sample_every,
-                 "with -o: a sample every N RK4 steps (and at every event); the samples may take at most " +
-                     std::to_string(kMaxTrajectoryBytes >> 20) + " MiB")
+  app.add_flag("--json", command.json,
+               "print JSON on stdout instead of the table: the events and samples, as the file holds them");
+  app.add_option(
+         "--every", spec.sample_every,
+         "with -o or --json: a sample every N RK4 steps (and at every event); the samples may take at most " +
+             std::to_string(kMaxTrajectoryBytes >> 20) + " MiB")
       ->capture_default_str();
 
   if (const int code = parse_command_line(app, argc, argv); code >= 0) return code;
@@ -51,10 +54,10 @@ int parse_walk_command(int argc, const char* const* argv, WalkCommand& command) 
     o.apply(spec);
     if (rules_option->count() > 0) spec.rules = parse_rules(rules);
     if (const std::string problem = validate(spec); !problem.empty()) throw Error(problem);
-    if (!command.output.empty()) {
+    if (!command.output.empty() || command.json) {
       if (const std::string problem = check_trajectory_memory(spec); !problem.empty()) throw Error(problem);
-      check_output_path(command.output, command.overwrite);
     }
+    if (!command.output.empty()) check_output_path(command.output, command.overwrite);
     return -1;
   });
 }

@@ -12,6 +12,7 @@ struct WalkCommand {
   WalkSpec spec;
   std::string output; ///< the trajectory file; empty for none
   bool overwrite = false;
+  bool json = false; ///< the events and samples as JSON on stdout instead of the table
 };
 
 /// Parses and validates walk's arguments into `command`: -1 when the walk should go on, else the

@@ -24,8 +24,9 @@ install(TARGETS slipwalk_python LIBRARY DESTINATION ${SLIPWALK_PYTHON_INSTALL_DI
 if(SLIPWALK_BUILD_TESTS)
   set(environment "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "SLIPWALK_SCAN_GRID=$<TARGET_FILE:scan_grid>"
                   "SLIPWALK_FIND_FIXED_POINTS=$<TARGET_FILE:find_fixed_points>" "SLIPWALK_WALK=$<TARGET_FILE:walk>"
-                  "SLIPWALK_GAIT_ATLAS=$<TARGET_FILE:gait_atlas>" "MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/matplotlib")
-  foreach(suite model walk stride_map fixed_points scan locale parameters examples)
+                  "SLIPWALK_GAIT_ATLAS=$<TARGET_FILE:gait_atlas>"
+                  "MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/matplotlib")
+  foreach(suite model walk stride_map fixed_points scan locale parameters atlas json examples)
     add_test(NAME "python: ${suite}"
              COMMAND ${SLIPWALK_PYTHON} -m pytest -p no:cacheprovider -q ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${suite}.py)
     set_tests_properties("python: ${suite}" PROPERTIES ENVIRONMENT "${environment}")

@@ -21,6 +21,8 @@
 #include <slipwalk/scan.hpp>
 #include <slipwalk/trajectory.hpp>
 
+#include <slipwalk/io/atlas_config.hpp>
+#include <slipwalk/io/atlas_file.hpp>
 #include <slipwalk/io/config.hpp>
 #include <slipwalk/io/error.hpp>
 #include <slipwalk/io/fixed_points_file.hpp>
@@ -270,6 +272,54 @@ py::object scan(const std::array<std::optional<ScanAxis>, kScanAxes>& axes, int 
   }
   if (!complete) throw py::error_already_set(); // only SignalCheck cancels, with KeyboardInterrupt set
   return to_xarray(scan_dataset(run, results, provenance("slipwalk.scan")));
+}
+
+py::dict gait_atlas(const std::string& config, std::optional<double> energy, std::optional<double> alpha,
+                    const std::optional<ModelParameters>& model, const std::optional<std::string>& vary,
+                    const std::optional<std::pair<std::string, std::string>>& region,
+                    const std::map<std::string, std::pair<double, double>>& ranges,
+                    const std::optional<std::pair<double, double>>& start, std::optional<int> threads) {
+  AtlasSpec spec = config.empty() ? default_atlas_spec() : parse_atlas_config(config, "config");
+  if (energy) spec.energy = *energy;
+  if (alpha) spec.settings.touchdown_angle = *alpha;
+  if (model) spec.settings.model = *model;
+  if (vary) spec.vary = parse_parameter_name(*vary);
+  if (region) {
+    spec.region = {parse_parameter_name(region->first), parse_parameter_name(region->second)};
+    spec.mode = "region";
+  }
+  for (const auto& [name, range] : ranges)
+    spec.ranges[index_of(parse_parameter_name(name))] = {range.first, range.second};
+  if (spec.mode == "region" && start) throw Error("start is for families, not a region");
+  check(validate(spec));
+  const Threads team(threads);
+  AtlasReport report;
+  {
+    py::gil_scoped_release unlocked;
+    report = make_atlas_report(
+        spec, start ? std::optional<VloState>(VloState{start->first, start->second}) : std::nullopt);
+  }
+  return to_xarray_groups(atlas_dataset(report, provenance("slipwalk.gait_atlas")));
+}
+
+py::dict open_atlas(const std::string& path) {
+  {
+    py::gil_scoped_release unlocked;
+    check_atlas_file(path);
+  }
+  const py::module_ xr = py::module_::import("xarray");
+  const py::object root = xr.attr("open_dataset")(path);
+  const py::dict attributes = root.attr("attrs");
+  py::dict groups;
+  for (const char* name : kAtlasGroups) {
+    const py::object ds = xr.attr("open_dataset")(path, py::arg("group") = name);
+    py::object loaded = ds.attr("load")();
+    ds.attr("close")();
+    loaded.attr("attrs").attr("update")(attributes);
+    groups[name] = loaded;
+  }
+  root.attr("close")();
+  return groups;
 }
 
 } // namespace slipwalk::python

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <map>
 
 #include <locale.h>
 #include <optional>
@@ -94,5 +95,18 @@ pybind11::object scan(const std::array<std::optional<ScanAxis>, kScanAxes>& axes
 
 /// A scan file, checked as find_fixed_points checks it, read into a Dataset.
 pybind11::object open_scan(const std::string& path);
+
+/// `gait_atlas` (apps/gait_atlas.cpp) on the experiment `config` (TOML text; empty: its
+/// defaults) with the given settings over it: the groups of atlas.h5 (to_xarray_groups).
+pybind11::dict gait_atlas(const std::string& config, std::optional<double> energy,
+                          std::optional<double> alpha, const std::optional<ModelParameters>& model,
+                          const std::optional<std::string>& vary,
+                          const std::optional<std::pair<std::string, std::string>>& region,
+                          const std::map<std::string, std::pair<double, double>>& ranges,
+                          const std::optional<std::pair<double, double>>& start, std::optional<int> threads);
+
+/// An atlas file written by gait_atlas (or this module), checked (check_atlas_file) and read
+/// whole: its groups as gait_atlas returns them.
+pybind11::dict open_atlas(const std::string& path);
 
 } // namespace slipwalk::python

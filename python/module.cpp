@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <map>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -220,4 +221,24 @@ Returns an xarray.Dataset equal in content to scan.h5 opened with xarray.open_da
 within the scan's bounds; a problem raises slipwalk.Error), a chunk of configurations at a
 time, then opened lazily as an xarray.Dataset (netCDF4 engine): variables are read when used,
 so close it, or open it in a `with` block, when done.)");
+
+  m.def("gait_atlas", &InCLocale<&gait_atlas>::call, py::arg("config") = std::string(), py::arg("energy") = py::none(),
+        py::arg("alpha") = py::none(), py::arg("model") = py::none(), py::arg("vary") = py::none(),
+        py::arg("region") = py::none(),
+        py::arg("ranges") = std::map<std::string, std::pair<double, double>>{}, py::arg("start") = py::none(),
+        py::arg("threads") = py::none(),
+        R"(Families of periodic gaits by continuation and (with region) the curves bounding stable
+walking, as gait_atlas computes them. config: an experiment file's TOML text (empty: gait_atlas's
+defaults); energy [J], alpha [rad], model, vary (the families' parameter), region (two parameter
+names: the curves in their plane), ranges ({name: (min, max)}) and start ((y [m], vy [m/s]): Newton
+from it instead of every fixed point at the map point) over it, as gait_atlas's options are.
+threads: OpenMP threads (None: all cores).
+
+Returns a dict of xarray.Datasets, "branches", "bifurcations" and "curves", equal in content to
+those of atlas.h5 (open_atlas), the root's attributes on each.)");
+
+  m.def("open_atlas", &InCLocale<&open_atlas>::call, py::arg("path"),
+        R"(An atlas file written by gait_atlas (or this module), checked (its kind, schema and groups;
+a problem raises slipwalk.Error) and read whole: a dict of xarray.Datasets, "branches",
+"bifurcations" and "curves", the root's attributes on each.)");
 }

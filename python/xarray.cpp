@@ -88,4 +88,15 @@ py::object to_xarray(const Dataset& d) {
   return xr.attr("Dataset")(data_vars, coords, attributes(d.attributes));
 }
 
+py::dict to_xarray_groups(const Dataset& d) {
+  py::dict out;
+  for (const Dataset& g : d.groups) {
+    Dataset with_root = g;
+    with_root.attributes = d.attributes;
+    with_root.add_attributes(g.attributes);
+    out[py::str(g.name)] = to_xarray(with_root);
+  }
+  return out;
+}
+
 } // namespace slipwalk::python

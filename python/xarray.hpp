@@ -14,4 +14,8 @@ namespace slipwalk::python {
 /// coordinates, as xarray's CF decoding does on reading.
 pybind11::object to_xarray(const Dataset& d);
 
+/// The groups of `d` by name, each as an xarray.Dataset (to_xarray) with the root's attributes
+/// before its own: what xarray.open_dataset(path, group=name) gives for each, with the file's.
+pybind11::dict to_xarray_groups(const Dataset& d);
+
 } // namespace slipwalk::python

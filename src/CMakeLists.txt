@@ -27,6 +27,7 @@ add_library(slipwalk_io STATIC
   fixed_points_file.cpp
   h5.cpp
   integrators.cpp
+  json.cpp
   output_file.cpp
   progress.cpp
   provenance.cpp
@@ -44,7 +45,8 @@ target_compile_definitions(slipwalk_io PRIVATE ${HDF5_DEFINITIONS})
 # not find HDF5 (FindHDF5 wants the C language); OpenMP by name, as its scans are compiled here
 # and an installed slipwalk::core has OpenMP only where the consumer asks for it.
 target_link_libraries(slipwalk_io PUBLIC slipwalk::core PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES}
-                                                          tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX)
+                                                          tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+                                                          OpenMP::OpenMP_CXX)
 set_target_properties(slipwalk_io PROPERTIES EXPORT_NAME io)
 add_library(slipwalk::io ALIAS slipwalk_io)
 target_compile_definitions(slipwalk_io PRIVATE SLIPWALK_WITH_CVODE=$<BOOL:${SLIPWALK_WITH_CVODE}>)
@@ -71,4 +73,5 @@ endif()
 add_library(slipwalk_h5 INTERFACE)
 target_include_directories(slipwalk_h5 INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(slipwalk_h5 INTERFACE ${HDF5_DEFINITIONS})
-target_link_libraries(slipwalk_h5 INTERFACE slipwalk_io ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES})
+target_link_libraries(slipwalk_h5 INTERFACE slipwalk_io ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES}
+                                          nlohmann_json::nlohmann_json)

@@ -1,283 +1,188 @@
 #include <slipwalk/io/atlas_file.hpp>
 
+#include <chrono>
 #include <complex>
+
+#include <slipwalk/io/error.hpp>
+#include <slipwalk/io/output_file.hpp>
 
 #include "file_header.hpp"
 #include "h5.hpp"
+#include "json.hpp"
 #include "text.hpp"
 
 namespace slipwalk {
 namespace {
 
-template <class T, class Item, class F>
-std::vector<T> each(const std::vector<Item>& items, F f) {
-  std::vector<T> v;
-  v.reserve(items.size());
-  for (const Item& x : items) v.push_back(static_cast<T>(f(x)));
-  return v;
-}
+Parameter family_parameter(const AtlasSpec& s) { return s.mode == "region" ? s.region[0] : s.vary; }
 
-void flags_of_families(hid_t ds) { h5::write_flags(ds, kFamilyKinds, family_kind_name); }
-void flags_of_kinds(hid_t ds) { h5::write_flags(ds, kBifurcationKinds, bifurcation_kind_name); }
-void flags_of_reasons(hid_t ds) { h5::write_flags(ds, kEndReasons, end_reason_name); }
-void flags_of_parameters(hid_t ds) { h5::write_flags(ds, kParameters, parameter_name); }
-void flags_of_statuses(hid_t ds) {
-  std::array<Status, kFileStatuses.size() + 1> all{};
-  std::copy(kFileStatuses.begin(), kFileStatuses.end(), all.begin());
-  all.back() = Status::running; // "no stride failed" in end_status
-  h5::write_flags(ds, all, status_name);
-}
-
-void yes_no(hid_t ds, const char* meanings) {
-  const std::int8_t flags[] = {0, 1};
-  h5::write_attribute(ds, "flag_values", std::span<const std::int8_t>(flags));
-  h5::write_attribute(ds, "flag_meanings", std::string(meanings));
-}
-
-/// The columns every point of a family, a bifurcation and a curve has, on dimension `dim` of
-/// `group`: the map point's parameters, the VLO state and the eigenvalues.
-void write_gait_columns(h5::Writer& file, const std::string& group, const std::string& dim,
-                        const std::vector<GaitSample>& g) {
-  const std::vector<std::string> d{group + "/" + dim};
+/// A variable for each parameter of the map point at `points`, named and with units as
+/// parameters.hpp names them.
+void add_parameter_variables(Dataset& d, const std::string& dimension, std::span<const GaitSample> points) {
   for (Parameter p : kParameters) {
-    file.variable<double>(group + "/" + std::string(parameter_name(p)), d,
-                          each<double>(g, [p](const GaitSample& x) { return x.parameter(p); }),
-                          "parameter " + std::string(parameter_name(p)) + " of the map point",
-                          std::string(parameter_units(p)));
+    std::vector<double> v;
+    v.reserve(points.size());
+    for (const GaitSample& g : points) v.push_back(g.parameter(p));
+    d.add_variable(std::string(parameter_name(p)), {dimension}, std::move(v),
+                   "parameter " + std::string(parameter_name(p)) + " of the map point",
+                   std::string(parameter_units(p)));
   }
-  file.variable<double>(group + "/y", d, each<double>(g, [](const GaitSample& x) { return x.z.y; }),
-                        "height at the VLO", "m");
-  file.variable<double>(group + "/vy", d, each<double>(g, [](const GaitSample& x) { return x.z.vy; }),
-                        "vertical velocity at the VLO", "m s-1");
-  std::vector<double> re;
-  std::vector<double> im;
-  for (const GaitSample& x : g) {
-    for (const std::complex<double>& l : x.eigenvalues) {
-      re.push_back(l.real());
-      im.push_back(l.imag());
+}
+
+/// A point's parameters, its VLO state, eigenvalues and stability on `dimension` of `d`.
+void add_gait_variables(Dataset& d, const std::string& dimension, std::span<const GaitSample> points) {
+  add_parameter_variables(d, dimension, points);
+  add_fields(d, dimension, kGaitFields, points);
+}
+
+/// The points of `items`, in order, with the index of the item each belongs to.
+template <class Item, class Point, class Points>
+std::pair<std::vector<Point>, std::vector<std::int32_t>> flattened(const std::vector<Item>& items,
+                                                                   Points points_of) {
+  std::pair<std::vector<Point>, std::vector<std::int32_t>> out;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    for (const Point& p : points_of(items[i])) {
+      out.first.push_back(p);
+      out.second.push_back(static_cast<std::int32_t>(i));
     }
   }
-  const std::vector<std::string> de{group + "/" + dim, group + "/eig"};
-  file.variable<double>(group + "/eig_re", de, re, "eigenvalue of d(P^period)/dz, real part", "1");
-  file.variable<double>(group + "/eig_im", de, im, "eigenvalue of d(P^period)/dz, imaginary part", "1");
-  file.variable<double>(group + "/max_modulus", d,
-                        each<double>(g, [](const GaitSample& x) { return x.max_modulus; }),
-                        "largest eigenvalue modulus", "1");
-  h5::Id stable = file.variable<std::int8_t>(
-      group + "/stable", d, each<std::int8_t>(g, [](const GaitSample& x) { return x.stable; }),
-      "both eigenvalues inside the unit circle");
-  yes_no(stable.get(), "unstable stable");
-  file.variable<double>(group + "/arclength", d,
-                        each<double>(g, [](const GaitSample& x) { return x.arclength; }),
-                        "arclength along the family or curve, in the continuation's scaled unknowns", "1");
-}
-
-std::string gait_json(const GaitSample& g, Parameter extra) {
-  std::string out =
-      format("\"energy\": %.17g, \"alpha\": %.17g, \"stiffness\": %.17g, ", g.parameter(Parameter::energy),
-             g.parameter(Parameter::alpha), g.parameter(Parameter::stiffness));
-  if (extra != Parameter::energy && extra != Parameter::alpha && extra != Parameter::stiffness) {
-    out += format("\"%s\": %.17g, ", std::string(parameter_name(extra)).c_str(), g.parameter(extra));
-  }
-  out += format("\"y\": %.17g, \"vy\": %.17g, ", g.z.y, g.z.vy);
-  out += format("\"eigenvalues\": [{\"re\": %.17g, \"im\": %.17g}, {\"re\": %.17g, \"im\": %.17g}], ",
-                g.eigenvalues[0].real(), g.eigenvalues[0].imag(), g.eigenvalues[1].real(),
-                g.eigenvalues[1].imag());
-  out += format("\"stable\": %s, \"near_bifurcation\": %s", g.stable ? "true" : "false",
-                g.near_bifurcation ? "true" : "false");
   return out;
 }
 
-std::string json_text(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+/// A point of a family, a bifurcation or a curve in the JSON: the map point's energy, alpha,
+/// stiffness and `extra` parameter, then what kGaitFields and kFamilyPointFields show.
+Json gait_json(const GaitSample& g, Parameter extra) {
+  Json out;
+  for (Parameter p : {Parameter::energy, Parameter::alpha, Parameter::stiffness, extra}) {
+    out[std::string(parameter_name(p))] = json_number(g.parameter(p));
   }
-  return out + "\"";
+  add_json(out, g, kGaitFields, 2);
+  add_json(out, g, kFamilyPointFields);
+  return out;
 }
-
-Parameter family_parameter(const AtlasSpec& s) { return s.mode == "region" ? s.region[0] : s.vary; }
 
 } // namespace
 
-void write_atlas_file(const std::string& path, const AtlasReport& r, const Provenance& provenance) {
-  h5::Writer file(path);
-  const hid_t root = file.root();
-  write_header(root, "atlas", kAtlasSchemaVersion,
-               "families of periodic gaits of the spring-mass walker and the curves bounding stable walking",
-               provenance);
-  const AtlasSpec& s = r.spec;
-  h5::write_attribute(root, "mode", s.mode);
-  h5::write_attribute(root, "rules", std::string(rules_name(s.settings.rules)));
-  h5::write_attribute(root, "integrator", std::string("rk4"));
-  write_model(root, s.settings.model);
-  h5::write_attribute(root, "energy", s.energy);
-  h5::write_attribute(root, "alpha", s.settings.touchdown_angle);
-  h5::write_attribute(root, "map_dt", s.settings.dt);
-  h5::write_attribute(root, "jacobian", std::string(jacobian_name(s.derivatives.method)));
-  h5::write_attribute(root, "difference_step", s.derivatives.difference_step);
-  h5::write_attribute(root, "family_parameter", std::string(parameter_name(family_parameter(s))));
-  if (s.mode == "region") {
-    h5::write_attribute(
-        root, "region",
-        std::string(parameter_name(s.region[0])) + "," + std::string(parameter_name(s.region[1])));
+AtlasReport make_atlas_report(const AtlasSpec& spec, const std::optional<VloState>& start,
+                              const AtlasStages& stages) {
+  const auto begin = std::chrono::steady_clock::now();
+  AtlasReport report;
+  report.spec = spec;
+  const AtlasOptions options = atlas_options(spec);
+  std::vector<AtlasSeed> seeds;
+  if (spec.mode == "region") {
+    seeds = region_seeds(spec.settings, spec.energy, region_box(spec), options);
+  } else {
+    if (const std::string problem = validate_point_search(spec.settings, spec.energy, NewtonOptions{});
+        !problem.empty()) {
+      throw Error(problem);
+    }
+    if (start) {
+      const FixedPoint fp = refine_fixed_point(spec.settings, spec.energy, *start);
+      if (!fp.converged) {
+        throw Error(
+            format("the start y = %.10g m, vy = %.10g m/s is not near a fixed point: Newton from it does "
+                   "not converge (stride %s, residual %g)",
+                   start->y, start->vy, std::string(status_name(fp.status)).c_str(), fp.residual));
+      }
+      seeds.push_back({spec.settings, spec.energy, fp.z});
+    } else {
+      for (const FixedPoint& g : fixed_points_at(spec.settings, spec.energy))
+        seeds.push_back({spec.settings, spec.energy, g.z});
+    }
+    if (seeds.empty()) {
+      throw Error("no fixed point at energy " + std::to_string(spec.energy) + " J, alpha " +
+                  std::to_string(spec.settings.touchdown_angle) + " rad: no family to follow");
+    }
   }
-  h5::write_attribute(root, "seeds", static_cast<std::int64_t>(r.seeds));
-  h5::write_attribute(root, "wall_seconds", r.wall_seconds);
-  h5::write_attribute(root, "configuration", to_toml(s));
+  report.seeds = seeds.size();
+  const auto stage = [&](const char* label) { return stages ? stages(label) : AtlasProgress{}; };
+  report.atlas.families = follow_families(seeds, options, stage("families"));
+  if (spec.mode == "region" && !interrupted()) {
+    report.atlas.curves = follow_boundaries(report.atlas.families, spec.settings, region_box(spec),
+                                            options.curve, stage("curves"));
+  }
+  report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  return report;
+}
+
+Dataset atlas_dataset(const AtlasReport& r, const Provenance& provenance) {
+  Dataset d;
+  const AtlasSpec& s = r.spec;
+  d.add_attributes(header_attributes(
+      "atlas", kAtlasSchemaVersion,
+      "families of periodic gaits of the spring-mass walker and the curves bounding stable walking",
+      provenance));
+  d.add_attributes({{"mode", s.mode},
+                    {"rules", std::string(rules_name(s.settings.rules))},
+                    {"integrator", std::string("rk4")}});
+  d.add_attributes(model_attributes(s.settings.model));
+  d.add_attributes({{"energy", s.energy},
+                    {"alpha", s.settings.touchdown_angle},
+                    {"map_dt", s.settings.dt},
+                    {"jacobian", std::string(jacobian_name(s.derivatives.method))},
+                    {"difference_step", s.derivatives.difference_step},
+                    {"family_parameter", std::string(parameter_name(family_parameter(s)))}});
+  if (s.mode == "region") {
+    d.add_attributes({{"region", std::string(parameter_name(s.region[0])) + "," +
+                                     std::string(parameter_name(s.region[1]))}});
+  }
+  d.add_attributes({{"seeds", static_cast<std::int64_t>(r.seeds)},
+                    {"wall_seconds", r.wall_seconds},
+                    {"configuration", to_toml(s)}});
+  const std::string eig_name = "eigenvalue number, largest modulus first";
 
   const Families& f = r.atlas.families;
-  // branches: every point of every family, flat.
   {
-    std::vector<GaitSample> points;
-    std::vector<std::int32_t> owner;
-    for (std::size_t b = 0; b < f.branches.size(); ++b) {
-      for (const GaitSample& p : f.branches[b].points) {
-        points.push_back(p);
-        owner.push_back(static_cast<std::int32_t>(b));
-      }
-    }
-    file.group("branches");
-    file.dimension<std::int32_t>("branches/point", index_values(points.size()), "", "point of a family");
-    file.dimension<std::int32_t>("branches/eig", index_values(2), "",
-                                 "eigenvalue number, largest modulus first");
-    file.dimension<std::int32_t>("branches/branch", index_values(f.branches.size()), "", "family of gaits");
-    const std::vector<std::string> d{"branches/point"};
-    file.variable<std::int32_t>("branches/branch_of_point", d, owner, "the family the point belongs to");
-    write_gait_columns(file, "branches", "point", points);
-    h5::Id near = file.variable<std::int8_t>(
-        "branches/near_bifurcation", d,
-        each<std::int8_t>(points, [](const GaitSample& x) { return x.near_bifurcation; }),
-        "an eigenvalue within 1e-3 of +1 or -1, or of modulus within 1e-3 of 1 (complex)");
-    yes_no(near.get(), "no yes");
-    file.variable<double>("branches/step_length", d,
-                          each<double>(points, [](const GaitSample& x) { return x.step_length; }),
-                          "step length of the first stride", "m");
-    file.variable<double>("branches/step_time", d,
-                          each<double>(points, [](const GaitSample& x) { return x.step_time; }),
-                          "time from VLO to VLO of the first stride", "s");
-    const std::vector<std::string> db{"branches/branch"};
-    flags_of_families(
-        file.variable<std::int8_t>("branches/branch_kind", db,
-                                   each<std::int8_t>(f.branches, [](const Branch& b) { return b.kind; }),
-                                   "which fixed points the family is made of")
-            .get());
-    flags_of_parameters(
-        file.variable<std::int8_t>("branches/branch_parameter", db,
-                                   each<std::int8_t>(f.branches, [](const Branch& b) { return b.parameter; }),
-                                   "the parameter along the family")
-            .get());
-    file.variable<std::int32_t>(
-        "branches/branch_parent", db,
-        each<std::int32_t>(f.branches, [](const Branch& b) { return b.parent; }),
-        "the family it was born from at a branch point or flip (-1: a starting gait's)");
+    const auto [points, owner] =
+        flattened<Branch, GaitSample>(f.branches, [](const Branch& b) { return b.points; });
+    Dataset& g = d.add_group(kAtlasGroups[0]);
+    g.add_dimension("point", index_values(points.size()), "", "point of a family");
+    g.add_dimension("eig", index_values(2), "", eig_name);
+    g.add_dimension("branch", index_values(f.branches.size()), "", "family of gaits");
+    g.add_variable("branch_of_point", {"point"}, owner, "the family the point belongs to");
+    add_gait_variables(g, "point", points);
+    add_fields(g, "point", kFamilyPointFields, std::span<const GaitSample>(points));
+    add_fields(g, "branch", kBranchFields, std::span<const Branch>(f.branches));
   }
-  // bifurcations.
   {
-    const std::vector<Bifurcation>& b = f.bifurcations;
-    file.group("bifurcations");
-    file.dimension<std::int32_t>("bifurcations/bifurcation", index_values(b.size()), "",
-                                 "located bifurcation or end");
-    file.dimension<std::int32_t>("bifurcations/eig", index_values(2), "",
-                                 "eigenvalue number, largest modulus first");
-    const std::vector<std::string> d{"bifurcations/bifurcation"};
-    flags_of_kinds(
-        file.variable<std::int8_t>("bifurcations/kind", d,
-                                   each<std::int8_t>(b, [](const Bifurcation& x) { return x.kind; }),
-                                   "what happens there")
-            .get());
-    flags_of_reasons(
-        file.variable<std::int8_t>("bifurcations/end_reason", d,
-                                   each<std::int8_t>(b, [](const Bifurcation& x) { return x.end; }),
-                                   "why the family ends there (kind end)")
-            .get());
-    flags_of_statuses(
-        file.variable<std::int8_t>("bifurcations/end_status", d,
-                                   each<std::int8_t>(b, [](const Bifurcation& x) { return x.status; }),
-                                   "the status of the stride that fails there (end_reason stride_fails)")
-            .get());
-    flags_of_families(
-        file.variable<std::int8_t>("bifurcations/family", d,
-                                   each<std::int8_t>(b, [](const Bifurcation& x) { return x.family; }),
-                                   "the kind of family it lies on")
-            .get());
-    file.variable<std::int32_t>("bifurcations/branch", d,
-                                each<std::int32_t>(b, [](const Bifurcation& x) { return x.branch; }),
-                                "the family it lies on");
-    write_gait_columns(file, "bifurcations", "bifurcation",
-                       each<GaitSample>(b, [](const Bifurcation& x) { return x.at; }));
-    file.variable<double>(
-        "bifurcations/test_value", d, each<double>(b, [](const Bifurcation& x) { return x.test_value; }),
-        "its determinant there: det(J - I) (fold, branch point), det(J + I) (flip), det(J) - 1 "
-        "(Neimark-Sacker)",
-        "1");
+    std::vector<GaitSample> at;
+    for (const Bifurcation& b : f.bifurcations) at.push_back(b.at);
+    Dataset& g = d.add_group(kAtlasGroups[1]);
+    g.add_dimension("bifurcation", index_values(f.bifurcations.size()), "", "located bifurcation or end");
+    g.add_dimension("eig", index_values(2), "", eig_name);
+    add_fields(g, "bifurcation", kBifurcationFields, std::span<const Bifurcation>(f.bifurcations));
+    add_gait_variables(g, "bifurcation", at);
+    add_fields(g, "bifurcation", kBifurcationTestFields, std::span<const Bifurcation>(f.bifurcations));
   }
-  // curves.
   {
     const std::vector<BoundaryCurve>& c = r.atlas.curves;
-    std::vector<GaitSample> points;
-    std::vector<double> test;
-    std::vector<double> residual;
-    std::vector<std::int32_t> owner;
-    for (std::size_t i = 0; i < c.size(); ++i) {
-      for (const CurveSample& p : c[i].points) {
-        points.push_back(p.gait);
-        test.push_back(p.test);
-        residual.push_back(p.residual);
-        owner.push_back(static_cast<std::int32_t>(i));
-      }
-    }
-    file.group("curves");
-    file.dimension<std::int32_t>("curves/curve_point", index_values(points.size()), "",
-                                 "point of a bifurcation curve");
-    file.dimension<std::int32_t>("curves/eig", index_values(2), "",
-                                 "eigenvalue number, largest modulus first");
-    file.dimension<std::int32_t>("curves/curve", index_values(c.size()), "",
-                                 "bifurcation curve in the region's plane");
-    const std::vector<std::string> d{"curves/curve_point"};
-    file.variable<std::int32_t>("curves/curve_of_point", d, owner, "the curve the point belongs to");
-    write_gait_columns(file, "curves", "curve_point", points);
-    file.variable<double>("curves/test_value", d, test, "the test function of the curve's defining system",
-                          "1");
-    file.variable<double>(
-        "curves/residual", d, residual,
-        "max |F| of the defining system (P(z) - z, both components, and the test function)");
-    const std::vector<std::string> dc{"curves/curve"};
-    flags_of_kinds(
-        file.variable<std::int8_t>("curves/curve_kind", dc,
-                                   each<std::int8_t>(c, [](const BoundaryCurve& x) { return x.kind; }),
-                                   "the bifurcation the curve continues")
-            .get());
-    flags_of_families(
-        file.variable<std::int8_t>("curves/curve_family", dc,
-                                   each<std::int8_t>(c, [](const BoundaryCurve& x) { return x.family; }),
-                                   "the kind of family whose bifurcation it is")
-            .get());
-    flags_of_reasons(
-        file.variable<std::int8_t>("curves/curve_end", dc,
-                                   each<std::int8_t>(c, [](const BoundaryCurve& x) { return x.end; }),
-                                   "for an end's curve (curve_kind end), which end; none for the others")
-            .get());
-    file.variable<std::int32_t>("curves/curve_origin", dc,
-                                each<std::int32_t>(c, [](const BoundaryCurve& x) { return x.origin; }),
-                                "the bifurcation (in the bifurcations group) it was started from, or -1");
-    file.variable<std::int32_t>(
-        "curves/curve_continues", dc,
-        each<std::int32_t>(c, [](const BoundaryCurve& x) { return x.continues; }),
-        "the curve at whose end it was started (it goes on with that curve's bound of stable gaits), or -1");
-    flags_of_reasons(
-        file.variable<std::int8_t>("curves/curve_start_reason", dc,
-                                   each<std::int8_t>(c, [](const BoundaryCurve& x) { return x.ends[0]; }),
-                                   "why the curve ends before its first point")
-            .get());
-    flags_of_reasons(
-        file.variable<std::int8_t>("curves/curve_end_reason", dc,
-                                   each<std::int8_t>(c, [](const BoundaryCurve& x) { return x.ends[1]; }),
-                                   "why the curve ends after its last point")
-            .get());
+    const auto [points, owner] =
+        flattened<BoundaryCurve, CurveSample>(c, [](const BoundaryCurve& x) { return x.points; });
+    std::vector<GaitSample> gaits;
+    for (const CurveSample& p : points) gaits.push_back(p.gait);
+    Dataset& g = d.add_group(kAtlasGroups[2]);
+    g.add_dimension("curve_point", index_values(points.size()), "", "point of a bifurcation curve");
+    g.add_dimension("eig", index_values(2), "", eig_name);
+    g.add_dimension("curve", index_values(c.size()), "", "bifurcation curve in the region's plane");
+    g.add_variable("curve_of_point", {"curve_point"}, owner, "the curve the point belongs to");
+    add_gait_variables(g, "curve_point", gaits);
+    add_fields(g, "curve_point", kCurvePointFields, std::span<const CurveSample>(points));
+    add_fields(g, "curve", kCurveFields, std::span<const BoundaryCurve>(c));
   }
-  file.close();
+  return d;
+}
+
+void write_atlas_file(const std::string& path, const AtlasReport& r, const Provenance& provenance) {
+  write_dataset(path, atlas_dataset(r, provenance));
+}
+
+void check_atlas_file(const std::string& path) {
+  const h5::Reader file(path);
+  check_header(file, "atlas", kAtlasSchemaVersion);
+  for (const char* group : kAtlasGroups) {
+    if (!file.has(group)) throw Error(path + ": no group " + group);
+  }
 }
 
 std::string atlas_summary(const AtlasReport& r) {
@@ -334,62 +239,41 @@ std::string atlas_summary(const AtlasReport& r) {
 
 std::string atlas_json(const AtlasReport& r) {
   const Families& f = r.atlas.families;
-  const Parameter p = family_parameter(r.spec);
-  const Parameter extra = r.spec.mode == "region" ? r.spec.region[1] : p;
-  std::string out = "{\"branches\": [";
-  for (std::size_t i = 0; i < f.branches.size(); ++i) {
-    const Branch& b = f.branches[i];
-    out += i ? ",\n  " : "\n  ";
-    out += format("{\"kind\": \"%s\", \"parameter\": \"%s\", \"parent\": %d, \"points\": [",
-                  std::string(family_kind_name(b.kind)).c_str(),
-                  std::string(parameter_name(b.parameter)).c_str(), b.parent);
-    for (std::size_t k = 0; k < b.points.size(); ++k) {
-      out += k ? ", " : "";
-      out += '{';
-      out += gait_json(b.points[k], extra);
-      out += format(", \"arclength\": %.17g}", b.points[k].arclength);
+  const Parameter extra = r.spec.mode == "region" ? r.spec.region[1] : family_parameter(r.spec);
+  std::vector<Json> branches;
+  for (const Branch& b : f.branches) {
+    Json j;
+    add_json(j, b, kBranchFields);
+    j["points"] = Json::array();
+    for (const GaitSample& p : b.points) {
+      Json point = gait_json(p, extra);
+      point["arclength"] = json_number(p.arclength); // along the family: the JSON's families only
+      j["points"].push_back(std::move(point));
     }
-    out += "]}";
+    branches.push_back(std::move(j));
   }
-  out += f.branches.empty() ? "],\n" : "\n],\n";
-  out += "\"bifurcations\": [";
-  for (std::size_t i = 0; i < f.bifurcations.size(); ++i) {
-    const Bifurcation& b = f.bifurcations[i];
-    out += i ? ",\n  " : "\n  ";
-    out += format("{\"kind\": \"%s\", \"reason\": %s, ", std::string(bifurcation_kind_name(b.kind)).c_str(),
-                  json_text(b.reason).c_str());
-    if (b.kind == BifurcationKind::end) {
-      out += format("\"end_reason\": \"%s\", ", std::string(end_reason_name(b.end)).c_str());
-    }
-    out += format("\"family\": \"%s\", \"branch\": %d, ", std::string(family_kind_name(b.family)).c_str(),
-                  b.branch);
-    out += gait_json(b.at, extra) + format(", \"test_value\": %.3g}", b.test_value);
+  std::vector<Json> bifurcations;
+  for (const Bifurcation& b : f.bifurcations) {
+    Json j = gait_json(b.at, extra);
+    add_json(j, b, kBifurcationFields);
+    add_json(j, b, kBifurcationTestFields);
+    j["reason"] = b.reason; // the words of the summary: the JSON's only
+    bifurcations.push_back(std::move(j));
   }
-  out += f.bifurcations.empty() ? "],\n" : "\n],\n";
-  out += "\"curves\": [";
-  for (std::size_t i = 0; i < r.atlas.curves.size(); ++i) {
-    const BoundaryCurve& c = r.atlas.curves[i];
-    out += i ? ",\n  " : "\n  ";
-    out += format("{\"kind\": \"%s\", ", std::string(bifurcation_kind_name(c.kind)).c_str());
-    if (c.kind == BifurcationKind::end) {
-      out += format("\"end_reason\": \"%s\", ", std::string(end_reason_name(c.end)).c_str());
+  std::vector<Json> curves;
+  for (const BoundaryCurve& c : r.atlas.curves) {
+    Json j;
+    add_json(j, c, kCurveFields);
+    j["parameters"] = {parameter_name(c.parameters[0]), parameter_name(c.parameters[1])};
+    j["points"] = Json::array();
+    for (const CurveSample& p : c.points) {
+      Json point = gait_json(p.gait, extra);
+      add_json(point, p, kCurvePointFields);
+      j["points"].push_back(std::move(point));
     }
-    out += format(
-        "\"family\": \"%s\", \"parameters\": [\"%s\", \"%s\"], \"origin\": %d, \"continues\": %d, "
-        "\"ends\": [\"%s\", \"%s\"], \"points\": [",
-        std::string(family_kind_name(c.family)).c_str(), std::string(parameter_name(c.parameters[0])).c_str(),
-        std::string(parameter_name(c.parameters[1])).c_str(), c.origin, c.continues,
-        std::string(end_reason_name(c.ends[0])).c_str(), std::string(end_reason_name(c.ends[1])).c_str());
-    for (std::size_t k = 0; k < c.points.size(); ++k) {
-      out += k ? ", " : "";
-      out += '{';
-      out += gait_json(c.points[k].gait, extra);
-      out += format(", \"residual\": %.3g}", c.points[k].residual);
-    }
-    out += "]}";
+    curves.push_back(std::move(j));
   }
-  out += r.atlas.curves.empty() ? "]}\n" : "\n]}\n";
-  return out;
+  return json_document({{"branches", branches}, {"bifurcations", bifurcations}, {"curves", curves}});
 }
 
 } // namespace slipwalk

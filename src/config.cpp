@@ -11,6 +11,7 @@
 #include <cstring>
 #include <functional>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include <slipwalk/io/error.hpp>
@@ -225,8 +226,7 @@ toml::table parse_toml(std::string_view text, const std::string& source) {
 }
 
 Rules parse_rules(const std::string& name) {
-  if (name == "physical") return Rules::physical;
-  if (name == "seed") return Rules::seed;
+  if (const std::optional<Rules> r = kRulesNames.parse(name)) return *r;
   throw Error("unknown rule set " + quote(name) + " (choose physical or seed)");
 }
 

@@ -31,6 +31,12 @@ void Dataset::add_attributes(const std::vector<Attribute>& more) {
   attributes.insert(attributes.end(), more.begin(), more.end());
 }
 
+Dataset& Dataset::add_group(std::string group) {
+  groups.push_back(Dataset{});
+  groups.back().name = std::move(group);
+  return groups.back();
+}
+
 std::size_t Dataset::dimension_size(std::string_view name) const {
   const auto d =
       std::find_if(dimensions.begin(), dimensions.end(), [&](const Variable& v) { return v.name == name; });
@@ -106,8 +112,16 @@ void write_dataset(const std::string& path, const Dataset& d) {
   file.close();
 }
 
-void write_into(h5::Writer& file, const Dataset& d) {
-  write_attributes(file.root(), d.attributes);
+namespace {
+
+/// Writes the dimensions, variables and groups of `d`, a group whose objects' names begin with
+/// `prefix` ("" for the root, "group/" for a group).
+void write_group(h5::Writer& file, const Dataset& d, const std::string& prefix) {
+  const auto in_group = [&](const std::vector<std::string>& dims) {
+    std::vector<std::string> named;
+    for (const std::string& dim : dims) named.push_back(prefix + dim);
+    return named;
+  };
   for (const Variable& v : d.dimensions) {
     std::visit(
         [&](const auto& values) {
@@ -115,7 +129,8 @@ void write_into(h5::Writer& file, const Dataset& d) {
           if constexpr (std::is_same_v<T, std::int8_t>) {
             throw Error("internal: dimension " + v.name + " of int8");
           } else {
-            file.dimension<T>(v.name, values, text_attribute(v, "units"), text_attribute(v, "long_name"));
+            file.dimension<T>(prefix + v.name, values, text_attribute(v, "units"),
+                              text_attribute(v, "long_name"));
           }
         },
         v.values);
@@ -124,7 +139,7 @@ void write_into(h5::Writer& file, const Dataset& d) {
     const h5::Id dataset = std::visit(
         [&](const auto& values) {
           using T = typename std::decay_t<decltype(values)>::value_type;
-          return file.variable<T>(v.name, v.dims, values, text_attribute(v, "long_name"),
+          return file.variable<T>(prefix + v.name, in_group(v.dims), values, text_attribute(v, "long_name"),
                                   text_attribute(v, "units"));
         },
         v.values);
@@ -134,6 +149,18 @@ void write_into(h5::Writer& file, const Dataset& d) {
                  [](const Attribute& a) { return a.name != "long_name" && a.name != "units"; });
     write_attributes(dataset.get(), others);
   }
+  for (const Dataset& g : d.groups) {
+    const h5::Id group = file.group(prefix + g.name);
+    write_attributes(group.get(), g.attributes);
+    write_group(file, g, prefix + g.name + "/");
+  }
+}
+
+} // namespace
+
+void write_into(h5::Writer& file, const Dataset& d) {
+  write_attributes(file.root(), d.attributes);
+  write_group(file, d, "");
 }
 
 } // namespace slipwalk

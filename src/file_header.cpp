@@ -7,19 +7,6 @@
 
 namespace slipwalk {
 
-void write_header(hid_t root, const std::string& kind, std::int64_t schema, const std::string& title,
-                  const Provenance& p) {
-  write_attributes(root, header_attributes(kind, schema, title, p));
-}
-
-void write_model(hid_t object, const ModelParameters& model) {
-  write_attributes(object, model_attributes(model));
-}
-
-void write_integrator(hid_t object, const Integrator& integrator) {
-  write_attributes(object, integrator_attributes(integrator));
-}
-
 void check_header(const h5::Reader& file, const std::string& kind, std::int64_t schema) {
   if (!file.has_attribute("slipwalk_file") || file.string_attribute("slipwalk_file") != kind) {
     throw Error(file.path() + ": not a slipwalk " + kind + " file (no slipwalk_file = \"" + kind +

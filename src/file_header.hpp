@@ -1,8 +1,9 @@
 #pragma once
 /// \file
-/// The root attributes the file writers and readers share (HDF5 ids, so private to the I/O
-/// library): the header every slipwalk file begins with, the model parameters, the rule set
-/// and the integrator, as dataset.hpp lists them for in-memory datasets.
+/// What the file writers and readers share over HDF5 ids (so private to the I/O library):
+/// attributes written to an object, and the root attributes dataset.hpp lists read back and
+/// checked: the header every slipwalk file begins with, the model parameters, the rule set and
+/// the integrator.
 #include <hdf5.h>
 
 #include <cstdint>
@@ -19,19 +20,6 @@ namespace slipwalk {
 /// Writes `attributes` to `object` (a file's root or a dataset), in their order.
 void write_attributes(hid_t object, const std::vector<Attribute>& attributes);
 
-/// The attributes every slipwalk file's root begins with: its kind (`slipwalk_file`) and layout
-/// version (`slipwalk_schema`), which readers check, the CF conventions, a title, and the
-/// provenance (program, version, git revision, command line, UTC time).
-void write_header(hid_t root, const std::string& kind, std::int64_t schema, const std::string& title,
-                  const Provenance& p);
-
-/// The model parameters as attributes of `object`: mass, leg_length, stiffness, gravity.
-void write_model(hid_t object, const ModelParameters& model);
-
-/// Writes `integrator` as attributes of `object` (a file's root): `integrator`, and for CVODE
-/// `rtol`, `atol` and `max_step`.
-void write_integrator(hid_t object, const Integrator& integrator);
-
 namespace h5 {
 class Reader;
 }
@@ -40,7 +28,7 @@ class Reader;
 /// version `schema` this build reads.
 void check_header(const h5::Reader& file, const std::string& kind, std::int64_t schema);
 
-/// The provenance attributes write_header wrote.
+/// The provenance attributes header_attributes wrote.
 Provenance read_provenance(const h5::Reader& file);
 
 /// The model parameters at the root, validated (positive, finite).

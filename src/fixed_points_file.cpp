@@ -9,6 +9,7 @@
 #include <slipwalk/io/error.hpp>
 #include "file_header.hpp"
 #include "h5.hpp"
+#include "json.hpp"
 #include "text.hpp"
 
 namespace slipwalk {
@@ -148,23 +149,13 @@ std::string fixed_points_table(const FixedPointsReport& r) {
 }
 
 std::string fixed_points_json(const FixedPointsReport& r) {
-  std::string out = "{\"fixed_points\": [";
-  for (std::size_t i = 0; i < r.gaits.size(); ++i) {
-    const FixedPoint& g = r.gaits[i];
-    out += i ? ",\n  " : "\n  ";
-    out += format("{\"energy\": %.17g, \"alpha\": %.17g, \"y\": %.17g, \"vy\": %.17g, \"vx\": %.17g, ",
-                  g.energy, g.alpha, g.z.y, g.z.vy, g.vx);
-    out += format("\"eigenvalues\": [{\"re\": %.17g, \"im\": %.17g}, {\"re\": %.17g, \"im\": %.17g}], ",
-                  g.eig.values[0].real(), g.eig.values[0].imag(), g.eig.values[1].real(),
-                  g.eig.values[1].imag());
-    out += format(
-        "\"max_modulus\": %.17g, \"stable\": %s, \"step_length\": %.17g, \"step_time\": %.17g, "
-        "\"speed\": %.17g, \"newton_iterations\": %d, \"residual\": %.3g, \"near_bifurcation\": %s}",
-        g.eig.max_modulus, g.stable ? "true" : "false", g.step_length, g.step_time, g.speed, g.iterations,
-        g.residual, near_bifurcation(g) ? "true" : "false");
+  std::vector<Json> gaits;
+  for (const FixedPoint& g : r.gaits) {
+    Json j;
+    add_json(j, g, kFixedPointFields, 2);
+    gaits.push_back(std::move(j));
   }
-  out += r.gaits.empty() ? "]}\n" : "\n]}\n";
-  return out;
+  return json_document({{"fixed_points", gaits}});
 }
 
 } // namespace slipwalk

@@ -304,11 +304,6 @@ void write_attribute(hid_t object, const std::string& name, std::span<const std:
   write_attribute_raw(object, name, H5T_NATIVE_INT8, values.size(), values.data());
 }
 
-void write_flags(hid_t dataset, const FlagSet& flags) {
-  write_attribute(dataset, "flag_values", std::span<const std::int8_t>(flags.values));
-  write_attribute(dataset, "flag_meanings", flags.meanings);
-}
-
 Writer::Writer(std::string path, Storage storage)
     : image_(storage == Storage::memory ? new FileImage : nullptr), path_(std::move(path)) {
   // Creation order tracked, as netCDF-4 writes its own files: readers then list variables in
@@ -426,12 +421,13 @@ void Writer::describe(hid_t dataset, const std::string& name, const std::vector<
   if (!units.empty()) write_attribute(dataset, "units", units);
 }
 
-void Writer::group(const std::string& name) {
+Id Writer::group(const std::string& name) {
   Id gcpl(check(H5Pcreate(H5P_GROUP_CREATE), "create group properties"), H5Pclose);
   check(H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED),
         "track creation order in " + name);
   Id g(H5Gcreate2(file_.get(), name.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose);
   check(g.get(), "create group " + name + " in " + path_);
+  return g;
 }
 
 template <class T>

@@ -76,15 +76,6 @@ void write_attribute(hid_t object, const std::string& name, double value);
 void write_attribute(hid_t object, const std::string& name, std::int64_t value);
 void write_attribute(hid_t object, const std::string& name, std::span<const std::int8_t> values);
 
-/// CF `flag_values` and `flag_meanings` on `dataset`.
-void write_flags(hid_t dataset, const FlagSet& flags);
-
-/// write_flags of the enumeration whose values are `all` and names `name`.
-template <class Enum, std::size_t N, class Name>
-void write_flags(hid_t dataset, const std::array<Enum, N>& all, Name name) {
-  write_flags(dataset, flag_set(all, name));
-}
-
 /// The memory of a file being written (see h5.cpp).
 struct FileImage;
 struct FileImageDeleter {
@@ -128,8 +119,9 @@ class Writer {
               const std::string& long_name, const std::string& units = "");
 
   /// A group `name` (then "name/variable" names a variable in it, and "name/dimension" a
-  /// dimension: netCDF-4 readers open each group as a dataset of its own).
-  void group(const std::string& name);
+  /// dimension: netCDF-4 readers open each group as a dataset of its own); returns it, for its
+  /// attributes.
+  Id group(const std::string& name);
 
   hid_t root() const { return file_.get(); }
   const std::string& path() const { return path_; }
@@ -189,16 +181,6 @@ class Reader {
   /// `flag_meanings` must be `flags` and whose every value one of them.
   std::vector<std::int8_t> read_flags(const std::string& name, const std::vector<hsize_t>& expected,
                                       const FlagSet& flags, const Range& range = {}) const;
-
-  /// read_flags as the enumeration itself, `all` its values and `name` their names.
-  template <class Enum, std::size_t N, class Name>
-  std::vector<Enum> read_enum(const std::string& variable, const std::vector<hsize_t>& expected,
-                              const std::array<Enum, N>& all, Name name) const {
-    const std::vector<std::int8_t> raw = read_flags(variable, expected, flag_set(all, name));
-    std::vector<Enum> values(raw.size());
-    for (std::size_t i = 0; i < raw.size(); ++i) values[i] = static_cast<Enum>(raw[i]);
-    return values;
-  }
 
   const std::string& path() const { return path_; }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 
 #include <slipwalk/limits.hpp>
 
@@ -85,9 +86,7 @@ Parameter parse_parameter_name(const std::string& name) {
 }
 
 JacobianMethod parse_jacobian(const std::string& name) {
-  for (JacobianMethod m : {JacobianMethod::variational, JacobianMethod::differences}) {
-    if (name == jacobian_name(m)) return m;
-  }
+  if (const std::optional<JacobianMethod> m = kJacobianNames.parse(name)) return *m;
   throw Error("unknown Jacobian method '" + name.substr(0, 40) + "' (choose variational or differences)");
 }
 

@@ -73,7 +73,7 @@ Values field_values(const ResultField& f, const ScanResults& r, std::int64_t fir
 void add_field_attributes(const ResultField& f, std::vector<Attribute>& attributes) {
   attributes.push_back({"coordinates", std::string("y0")});
   if (f.status) {
-    FlagSet flags = flag_set(kFileStatuses, status_name);
+    FlagSet flags = flag_set(kFileStatuses, kStatusNames);
     attributes.push_back({"flag_values", std::move(flags.values)});
     attributes.push_back({"flag_meanings", std::move(flags.meanings)});
   }
@@ -436,7 +436,7 @@ ScanResults ScanFileReader::read(std::int64_t first, std::int64_t count) const {
     case FieldType::int32: copy(file_->read<std::int32_t>(f.name, shape, range)); break;
     case FieldType::int8:
       if (f.status) {
-        copy(file_->read_flags(f.name, shape, flag_set(kFileStatuses, status_name), range));
+        copy(file_->read_flags(f.name, shape, flag_set(kFileStatuses, kStatusNames), range));
       } else {
         copy(file_->read<std::int8_t>(f.name, shape, range));
       }

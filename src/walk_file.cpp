@@ -7,6 +7,7 @@
 #include <slipwalk/io/error.hpp>
 #include "file_header.hpp"
 #include "h5.hpp"
+#include "json.hpp"
 
 namespace slipwalk {
 namespace {
@@ -60,6 +61,16 @@ Dataset walk_dataset(const WalkSpec& spec, const WalkResult& r, const Provenance
 void write_walk_file(const std::string& path, const WalkSpec& spec, const WalkResult& result,
                      const Provenance& provenance) {
   write_dataset(path, walk_dataset(spec, result, provenance));
+}
+
+std::string walk_json(const WalkResult& r) {
+  std::vector<Json> events;
+  for (const TrajectoryEvent& e : r.events) add_json(events.emplace_back(Json::object()), e, kEventFields);
+  std::vector<Json> samples;
+  for (const TrajectorySample& s : r.samples) {
+    add_json(samples.emplace_back(Json::object()), s, kTrajectoryFields, 2);
+  }
+  return json_document({{"events", events}, {"samples", samples}});
 }
 
 WalkFile read_walk_file(const std::string& path) {

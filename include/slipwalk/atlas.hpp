@@ -173,7 +173,7 @@ inline std::vector<Bifurcation> continuing_starts(const BoundaryCurve& c, int si
   };
   if ((why == EndReason::tangential_touchdown || why == EndReason::reaches_l0) && c.end != why)
     return {as(BifurcationKind::end, why)};
-  const bool unstable_end = c.kind == BifurcationKind::end && why == EndReason::end_unstable;
+  const bool unstable_end = c.kind == BifurcationKind::end && why == EndReason::end_becomes_unstable;
   const bool resonance = c.kind == BifurcationKind::neimark_sacker && why == EndReason::strong_resonance;
   if (!unstable_end && !resonance) return {};
   const std::complex<double> l = b.at.eigenvalues[0]; // the largest: the one on the unit circle

@@ -36,97 +36,78 @@
 #include <limits>
 #include <string_view>
 
+#include <slipwalk/enum_names.hpp>
 #include <slipwalk/gait_system.hpp>
 
 namespace slipwalk {
 
 enum class BifurcationKind : std::int8_t { fold, flip, neimark_sacker, branch_point, end };
 
-/// Every kind, in value order: the `flag_values` of the atlas file.
-inline constexpr std::array<BifurcationKind, 5> kBifurcationKinds{
-    BifurcationKind::fold, BifurcationKind::flip, BifurcationKind::neimark_sacker,
-    BifurcationKind::branch_point, BifurcationKind::end};
+/// Every kind's name, in value order: the `flag_values` and `flag_meanings` of the atlas file.
+inline constexpr EnumNames<BifurcationKind, 5> kBifurcationKindNames{{{
+    {BifurcationKind::fold, "fold"},
+    {BifurcationKind::flip, "flip"},
+    {BifurcationKind::neimark_sacker, "neimark_sacker"},
+    {BifurcationKind::branch_point, "branch_point"},
+    {BifurcationKind::end, "end"},
+}}};
 
-constexpr std::string_view bifurcation_kind_name(BifurcationKind k) {
-  switch (k) {
-  case BifurcationKind::fold: return "fold";
-  case BifurcationKind::flip: return "flip";
-  case BifurcationKind::neimark_sacker: return "neimark_sacker";
-  case BifurcationKind::branch_point: return "branch_point";
-  case BifurcationKind::end: return "end";
-  }
-  return "unknown";
-}
+inline constexpr std::array<BifurcationKind, 5> kBifurcationKinds = kBifurcationKindNames.values();
+
+constexpr std::string_view bifurcation_kind_name(BifurcationKind k) { return kBifurcationKindNames(k); }
 
 /// Why a family or a curve ends. The values are those written to files (`flag_values`).
 enum class EndReason : std::int8_t {
-  none = 0,                 ///< not an end: a bifurcation
-  range_start = 1,          ///< a parameter reaches the start of its range
-  range_end = 2,            ///< a parameter reaches the end of its range
-  reaches_l0 = 3,           ///< the stance leg reaches l0: at the VLO (y* = l0), or within the stride
-  reaches_touchdown = 4,    ///< y* reaches l0 sin(alpha) with vy* <= 0: below it, no touchdown
-  stride_fails = 5,         ///< a stride fails (its status says how)
-  stencil_fails = 6,        ///< a stride of the derivatives' difference stencil fails
-  no_convergence = 7,       ///< the corrector does not converge at the smallest step
-  tangential_touchdown = 8, ///< the touchdown velocity goes to 0 and the map's derivative diverges
-  contact_sequence = 9,     ///< the stride's touchdowns and take-offs change
-  meets_period_one = 10,    ///< a period-two family meets the period-one family
-  closes = 11,              ///< it closes on itself
-  max_points = 12,          ///< it has more points than are followed
-  leaves_symmetric = 13,    ///< P_vy = 0 no longer holds on the symmetric family
-  strong_resonance = 14,    ///< a Neimark-Sacker pair becomes real (1:1 or 1:2 resonance)
-  stops_bounding = 15,      ///< the other eigenvalue leaves the unit circle: no stable gait beside it
-  end_unstable = 16,        ///< the gait at a family's end becomes unstable
-  diverges = 17,            ///< an eigenvalue exceeds kDivergingModulus
+  none = 0,                         ///< not an end: a bifurcation
+  range_start = 1,                  ///< a parameter reaches the start of its range
+  range_end = 2,                    ///< a parameter reaches the end of its range
+  reaches_l0 = 3,                   ///< the stance leg reaches l0: at the VLO (y* = l0), or within the stride
+  reaches_touchdown_height = 4,     ///< y* reaches l0 sin(alpha) with vy* <= 0: below it, no touchdown
+  stride_fails = 5,                 ///< a stride fails (its status says how)
+  stencil_fails = 6,                ///< a stride of the derivatives' difference stencil fails
+  no_convergence = 7,               ///< the corrector does not converge at the smallest step
+  tangential_touchdown = 8,         ///< the touchdown velocity goes to 0 and the map's derivative diverges
+  contact_sequence_changes = 9,     ///< the stride's touchdowns and take-offs change
+  meets_period_one = 10,            ///< a period-two family meets the period-one family
+  closes = 11,                      ///< it closes on itself
+  max_points = 12,                  ///< it has more points than are followed
+  leaves_symmetric = 13,            ///< P_vy = 0 no longer holds on the symmetric family
+  strong_resonance = 14,            ///< a Neimark-Sacker pair becomes real (1:1 or 1:2 resonance)
+  stops_bounding_stable_gaits = 15, ///< the other eigenvalue leaves the unit circle: no stable gait beside it
+  end_becomes_unstable = 16,        ///< the gait at a family's end becomes unstable
+  derivative_diverges = 17,         ///< an eigenvalue exceeds kDivergingModulus
 };
 
-inline constexpr std::array<EndReason, 18> kEndReasons{EndReason::none,
-                                                       EndReason::range_start,
-                                                       EndReason::range_end,
-                                                       EndReason::reaches_l0,
-                                                       EndReason::reaches_touchdown,
-                                                       EndReason::stride_fails,
-                                                       EndReason::stencil_fails,
-                                                       EndReason::no_convergence,
-                                                       EndReason::tangential_touchdown,
-                                                       EndReason::contact_sequence,
-                                                       EndReason::meets_period_one,
-                                                       EndReason::closes,
-                                                       EndReason::max_points,
-                                                       EndReason::leaves_symmetric,
-                                                       EndReason::strong_resonance,
-                                                       EndReason::stops_bounding,
-                                                       EndReason::end_unstable,
-                                                       EndReason::diverges};
+/// Every reason's name, in value order: the `flag_values` and `flag_meanings` of the atlas file.
+inline constexpr EnumNames<EndReason, 18> kEndReasonNames{{{
+    {EndReason::none, "none"},
+    {EndReason::range_start, "range_start"},
+    {EndReason::range_end, "range_end"},
+    {EndReason::reaches_l0, "reaches_l0"},
+    {EndReason::reaches_touchdown_height, "reaches_touchdown_height"},
+    {EndReason::stride_fails, "stride_fails"},
+    {EndReason::stencil_fails, "stencil_fails"},
+    {EndReason::no_convergence, "no_convergence"},
+    {EndReason::tangential_touchdown, "tangential_touchdown"},
+    {EndReason::contact_sequence_changes, "contact_sequence_changes"},
+    {EndReason::meets_period_one, "meets_period_one"},
+    {EndReason::closes, "closes"},
+    {EndReason::max_points, "max_points"},
+    {EndReason::leaves_symmetric, "leaves_symmetric"},
+    {EndReason::strong_resonance, "strong_resonance"},
+    {EndReason::stops_bounding_stable_gaits, "stops_bounding_stable_gaits"},
+    {EndReason::end_becomes_unstable, "end_becomes_unstable"},
+    {EndReason::derivative_diverges, "derivative_diverges"},
+}}};
+
+inline constexpr std::array<EndReason, 18> kEndReasons = kEndReasonNames.values();
 
 /// A family is not followed beyond gaits with an eigenvalue of this modulus: there a touchdown
 /// becomes tangential (its vertical velocity goes to 0), the stride's sensitivity to its start
 /// diverges like 1 / vy, and the steps of the continuation shrink without end.
 inline constexpr double kDivergingModulus = 1e3;
 
-constexpr std::string_view end_reason_name(EndReason r) {
-  switch (r) {
-  case EndReason::none: return "none";
-  case EndReason::range_start: return "range_start";
-  case EndReason::range_end: return "range_end";
-  case EndReason::reaches_l0: return "reaches_l0";
-  case EndReason::reaches_touchdown: return "reaches_touchdown_height";
-  case EndReason::stride_fails: return "stride_fails";
-  case EndReason::stencil_fails: return "stencil_fails";
-  case EndReason::no_convergence: return "no_convergence";
-  case EndReason::tangential_touchdown: return "tangential_touchdown";
-  case EndReason::contact_sequence: return "contact_sequence_changes";
-  case EndReason::meets_period_one: return "meets_period_one";
-  case EndReason::closes: return "closes";
-  case EndReason::max_points: return "max_points";
-  case EndReason::leaves_symmetric: return "leaves_symmetric";
-  case EndReason::strong_resonance: return "strong_resonance";
-  case EndReason::stops_bounding: return "stops_bounding_stable_gaits";
-  case EndReason::end_unstable: return "end_becomes_unstable";
-  case EndReason::diverges: return "derivative_diverges";
-  }
-  return "unknown";
-}
+constexpr std::string_view end_reason_name(EndReason r) { return kEndReasonNames(r); }
 
 /// The sentence the JSON and the tables give for an end (its details follow it).
 constexpr std::string_view end_reason_text(EndReason r) {
@@ -137,12 +118,13 @@ constexpr std::string_view end_reason_text(EndReason r) {
   case EndReason::reaches_l0:
     return "the stance leg reaches l0 (at the VLO, y* = l0, or within the stride, where beyond it the leg "
            "would leave the ground: flight)";
-  case EndReason::reaches_touchdown: return "y* reaches the touchdown height l0 sin(alpha) with vy* <= 0";
+  case EndReason::reaches_touchdown_height:
+    return "y* reaches the touchdown height l0 sin(alpha) with vy* <= 0";
   case EndReason::stride_fails: return "a stride fails";
   case EndReason::stencil_fails: return "a stride of the derivatives' difference stencil fails";
   case EndReason::no_convergence: return "the corrector does not converge at the smallest step";
   case EndReason::tangential_touchdown: return "the touchdown becomes tangential";
-  case EndReason::contact_sequence: return "the contact sequence of the stride changes";
+  case EndReason::contact_sequence_changes: return "the contact sequence of the stride changes";
   case EndReason::meets_period_one: return "the period-two family meets the period-one family";
   case EndReason::closes: return "it closes on itself";
   case EndReason::max_points: return "it has more points than are followed";
@@ -150,10 +132,10 @@ constexpr std::string_view end_reason_text(EndReason r) {
   case EndReason::strong_resonance:
     return "the eigenvalues on the unit circle become real (a strong resonance, where a fold or flip curve "
            "begins)";
-  case EndReason::stops_bounding:
+  case EndReason::stops_bounding_stable_gaits:
     return "the other eigenvalue leaves the unit circle: no stable gait beside the curve";
-  case EndReason::end_unstable: return "the gait at the end becomes unstable";
-  case EndReason::diverges: return "an eigenvalue exceeds 1e3: the map's derivative diverges";
+  case EndReason::end_becomes_unstable: return "the gait at the end becomes unstable";
+  case EndReason::derivative_diverges: return "an eigenvalue exceeds 1e3: the map's derivative diverges";
   }
   return "";
 }

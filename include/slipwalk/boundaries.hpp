@@ -270,8 +270,8 @@ std::optional<BoundaryCurve> follow_curve(const WalkSettings& settings, double e
   const auto stance = [&](const Point& p) { return stance_margin(system.gait, p.value.gait); };
   const auto margin = stability_margin(b.kind);
   const EndReason stops = b.kind == BifurcationKind::neimark_sacker ? EndReason::strong_resonance
-                          : b.kind == BifurcationKind::end          ? EndReason::end_unstable
-                                                                    : EndReason::stops_bounding;
+                          : b.kind == BifurcationKind::end          ? EndReason::end_becomes_unstable
+                                                                    : EndReason::stops_bounding_stable_gaits;
   // Walks one way, ending where the first bound is crossed: the box's edges, where the curve
   // stops bounding stable gaits, and the ends of walking that are not the curve's own. Returns
   // the walk and why it ended.

@@ -357,7 +357,7 @@ class FamilyTracer {
       if (ends.unresolved()) return Step::shorter;
       const double s = w.length();
       if (contact_sequence_changes(b)) {
-        end_at({EndReason::contact_sequence, Status::running,
+        end_at({EndReason::contact_sequence_changes, Status::running,
                 std::to_string(b.value.stride.touchdowns) + " touchdowns, " +
                     std::to_string(b.value.stride.takeoffs) + " take-offs a stride"},
                a, s);
@@ -371,7 +371,7 @@ class FamilyTracer {
       if (const double m = eigenpairs(b.value.map_jacobian).max_modulus; m > kDivergingModulus) {
         const std::optional<detail::Ending> d = detail::end_diagnosis(a.value);
         end_at(d ? *d
-                 : detail::Ending{EndReason::diverges, Status::running,
+                 : detail::Ending{EndReason::derivative_diverges, Status::running,
                                   "|lambda| = " + detail::format_number(m)},
                a, s);
         return Step::stop;
@@ -418,7 +418,7 @@ class FamilyTracer {
       const auto height = [&](const Point& p) { return height_(p); };
       ends.check(EndReason::reaches_l0, height(a), height(b), height);
       if (b.value.z.vy <= 0.0) {
-        ends.check(EndReason::reaches_touchdown, touchdown_margin(a), touchdown_margin(b), touchdown_margin);
+        ends.check(EndReason::reaches_touchdown_height, touchdown_margin(a), touchdown_margin(b), touchdown_margin);
       }
     }
 

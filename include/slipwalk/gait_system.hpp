@@ -35,6 +35,7 @@
 #include <string_view>
 #include <vector>
 
+#include <slipwalk/enum_names.hpp>
 #include <slipwalk/parameters.hpp>
 #include <slipwalk/stride_map.hpp>
 
@@ -43,17 +44,16 @@ namespace slipwalk {
 /// Which fixed points a family is made of.
 enum class FamilyKind : std::int8_t { symmetric, asymmetric, period_two };
 
-inline constexpr std::array<FamilyKind, 3> kFamilyKinds{FamilyKind::symmetric, FamilyKind::asymmetric,
-                                                        FamilyKind::period_two};
+/// Every kind's name, in value order: the `flag_values` and `flag_meanings` of the atlas file.
+inline constexpr EnumNames<FamilyKind, 3> kFamilyKindNames{{{
+    {FamilyKind::symmetric, "symmetric"},
+    {FamilyKind::asymmetric, "asymmetric"},
+    {FamilyKind::period_two, "period_two"},
+}}};
 
-constexpr std::string_view family_kind_name(FamilyKind k) {
-  switch (k) {
-  case FamilyKind::symmetric: return "symmetric";
-  case FamilyKind::asymmetric: return "asymmetric";
-  case FamilyKind::period_two: return "period_two";
-  }
-  return "unknown";
-}
+inline constexpr std::array<FamilyKind, 3> kFamilyKinds = kFamilyKindNames.values();
+
+constexpr std::string_view family_kind_name(FamilyKind k) { return kFamilyKindNames(k); }
 
 /// Strides of one gait of a family: 2 for period_two, else 1.
 constexpr int period_of(FamilyKind k) { return k == FamilyKind::period_two ? 2 : 1; }

@@ -28,6 +28,7 @@
 #include <string_view>
 #include <type_traits>
 
+#include <slipwalk/enum_names.hpp>
 #include <slipwalk/events.hpp>
 #include <slipwalk/lockstep.hpp>
 #include <slipwalk/parameters.hpp>
@@ -230,9 +231,12 @@ enum class JacobianMethod : std::int8_t {
   differences,
 };
 
-constexpr std::string_view jacobian_name(JacobianMethod m) {
-  return m == JacobianMethod::variational ? "variational" : "differences";
-}
+inline constexpr EnumNames<JacobianMethod, 2> kJacobianNames{{{
+    {JacobianMethod::variational, "variational"},
+    {JacobianMethod::differences, "differences"},
+}}};
+
+constexpr std::string_view jacobian_name(JacobianMethod m) { return kJacobianNames(m); }
 
 struct DerivativeOptions {
   JacobianMethod method = JacobianMethod::variational;

@@ -525,7 +525,7 @@ TEST_CASE(
   REQUIRE(touchdown->points.size() > 3);
   CHECK(touchdown->kind == BifurcationKind::end);
   CHECK(touchdown->end == EndReason::tangential_touchdown);
-  CHECK(touchdown->ends == std::array{EndReason::end_unstable, EndReason::end_unstable});
+  CHECK(touchdown->ends == std::array{EndReason::end_becomes_unstable, EndReason::end_becomes_unstable});
   double low = end_energy;
   double high = end_energy;
   for (std::size_t i = 0; i < touchdown->points.size(); ++i) {
@@ -675,7 +675,7 @@ TEST_CASE(
   CHECK(low < energy - 1.0);
   // Where its gaits stop being stable, an eigenvalue reaches +1 (it meets the branch-point
   // curve), and the curves of a fold and a branch point are tried from there.
-  const auto unstable = std::find(curve->ends.begin(), curve->ends.end(), EndReason::end_unstable);
+  const auto unstable = std::find(curve->ends.begin(), curve->ends.end(), EndReason::end_becomes_unstable);
   REQUIRE(unstable != curve->ends.end());
   const int side = unstable == curve->ends.begin() ? 0 : 1;
   const GaitSample& end = side == 0 ? curve->points.front().gait : curve->points.back().gait;

@@ -18,6 +18,7 @@
 #include <variant>
 #include <vector>
 
+#include <slipwalk/enum_names.hpp>
 #include <slipwalk/model.hpp>
 
 #include <slipwalk/io/provenance.hpp>
@@ -47,10 +48,14 @@ struct Variable {
   std::vector<Attribute> attributes; ///< `long_name`, `units` (where it has one), then any others
 };
 
+/// A file's root group, or one of its groups (a netCDF-4 group: xarray opens each on its own,
+/// `xr.open_dataset(path, group=name)`).
 struct Dataset {
-  std::vector<Attribute> attributes; ///< the root's
+  std::string name;                  ///< a group's name; "" for the root
+  std::vector<Attribute> attributes; ///< the group's own
   std::vector<Variable> dimensions;  ///< coordinate variables, each on the dimension of its name
   std::vector<Variable> variables;   ///< in the order they are written
+  std::vector<Dataset> groups;       ///< written after the variables, in their order
 
   /// Adds a dimension with its coordinate values; `units` may be empty.
   void add_dimension(std::string name, Values values, std::string units, std::string long_name);
@@ -58,8 +63,10 @@ struct Dataset {
   /// attributes.
   Variable& add_variable(std::string name, std::vector<std::string> dims, Values values,
                          std::string long_name, std::string units = "");
-  /// Appends `more` to the root's attributes.
+  /// Appends `more` to the group's attributes.
   void add_attributes(const std::vector<Attribute>& more);
+  /// Adds an empty group `name` and returns it.
+  Dataset& add_group(std::string name);
 
   /// The length of dimension `name`; throws Error if there is none.
   std::size_t dimension_size(std::string_view name) const;
@@ -77,16 +84,25 @@ struct FlagSet {
   std::string meanings; ///< space-separated, in the order of `values`
 };
 
-/// The flags of every value of `all`, named by `name`.
-template <class Enum, std::size_t N, class Name>
-FlagSet flag_set(const std::array<Enum, N>& all, Name name) {
+/// The flags of a yes/no field: 0 named `no`, 1 named `yes`.
+inline FlagSet yes_no(const std::string& no, const std::string& yes) { return {{0, 1}, no + ' ' + yes}; }
+
+/// The flags of every value of `all`, named by `names` (an EnumNames or a function).
+template <class Enum, std::size_t N, class Names>
+FlagSet flag_set(const std::array<Enum, N>& all, const Names& names) {
   FlagSet f;
   for (Enum e : all) {
     f.values.push_back(static_cast<std::int8_t>(e));
     if (!f.meanings.empty()) f.meanings += ' ';
-    f.meanings += name(e);
+    f.meanings += names(e);
   }
   return f;
+}
+
+/// The flags of every value `names` names.
+template <class Enum, std::size_t N>
+FlagSet flag_set(const EnumNames<Enum, N>& names) {
+  return flag_set(names.values(), names);
 }
 
 /// One field of the struct `Record` as it reaches a file: a variable on the records' dimension
@@ -103,7 +119,12 @@ struct Field {
   /// Sets that value in `record` from `v`, for the file's reader (the inverse of `value`).
   void (*set)(Record& record, int i, double v);
   const char* extra = nullptr;  ///< the second dimension, if any
-  FlagSet (*flags)() = nullptr; ///< for an enumeration: its CF flags
+  FlagSet (*flags)() = nullptr; ///< for an enumeration: its CF flags (values 0 and 1: a yes/no)
+  /// Where the value goes in the record's JSON object (json.hpp), as a JSON pointer in which
+  /// `#` stands for the index along `extra` ("/eigenvalues/#/re"); nullptr: "/name", or
+  /// "/name/#" with an extra dimension; "": not in the JSON.
+  const char* json = nullptr;
+  int json_digits = 17; ///< significant digits the JSON keeps (17: every bit)
 };
 
 /// Adds a variable for each of `fields` on `dimension` (added before, of length
@@ -151,7 +172,7 @@ std::vector<Attribute> integrator_attributes(const Integrator& integrator);
 
 /// Writes `d` to the HDF5 file `path`, replacing anything there (callers write to a temporary
 /// name: see PendingOutput), with dimensions as netCDF-4 dimension scales, variables chunked
-/// and deflate-compressed.
+/// and deflate-compressed, groups as HDF5 groups.
 void write_dataset(const std::string& path, const Dataset& d);
 
 } // namespace slipwalk

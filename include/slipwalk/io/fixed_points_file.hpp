@@ -63,17 +63,12 @@ inline constexpr std::array<Field<FixedPoint>, 15> kFixedPointFields{{
     {"stable", "", "both eigenvalues inside the unit circle", FieldType::int8,
      [](const FixedPoint& g, int) { return double(g.stable); },
      [](FixedPoint& g, int, double v) { g.stable = v != 0.0; }, nullptr,
-     [] {
-       return FlagSet{{0, 1}, "unstable stable"};
-     }},
+     [] { return yes_no("unstable", "stable"); }},
     {"near_bifurcation", "",
      "an eigenvalue within 1e-3 of +1 or -1, or of modulus within 1e-3 of 1 (a complex pair)",
      FieldType::int8, [](const FixedPoint& g, int) { return double(near_bifurcation(g)); },
      [](FixedPoint&, int, double) {}, // follows from the eigenvalues, which the reader reads
-     nullptr,
-     [] {
-       return FlagSet{{0, 1}, "far near"};
-     }},
+     nullptr, [] { return yes_no("far", "near"); }},
     {"max_modulus", "1", "largest eigenvalue modulus of the one-stride map", FieldType::float64,
      [](const FixedPoint& g, int) { return g.eig.max_modulus; },
      [](FixedPoint& g, int, double v) { g.eig.max_modulus = v; }},
@@ -90,13 +85,13 @@ inline constexpr std::array<Field<FixedPoint>, 15> kFixedPointFields{{
      [](FixedPoint& g, int, double v) { g.iterations = int(v); }},
     {"residual", "", "max |P(z*) - z*| over (y [m], vy [m/s])", FieldType::float64,
      [](const FixedPoint& g, int) { return g.residual; },
-     [](FixedPoint& g, int, double v) { g.residual = v; }},
+     [](FixedPoint& g, int, double v) { g.residual = v; }, nullptr, nullptr, nullptr, 3},
     {"eig_re", "1", "eigenvalue of dP/dz, real part", FieldType::float64,
      [](const FixedPoint& g, int i) { return g.eig.values[i].real(); },
-     [](FixedPoint& g, int i, double v) { g.eig.values[i].real(v); }, "eig"},
+     [](FixedPoint& g, int i, double v) { g.eig.values[i].real(v); }, "eig", nullptr, "/eigenvalues/#/re"},
     {"eig_im", "1", "eigenvalue of dP/dz, imaginary part", FieldType::float64,
      [](const FixedPoint& g, int i) { return g.eig.values[i].imag(); },
-     [](FixedPoint& g, int i, double v) { g.eig.values[i].imag(v); }, "eig"},
+     [](FixedPoint& g, int i, double v) { g.eig.values[i].imag(v); }, "eig", nullptr, "/eigenvalues/#/im"},
 }};
 
 /// The variables on `candidate`: the grid configurations of a scan that met the seed's

@@ -41,7 +41,7 @@ inline constexpr std::array<Field<TrajectorySample>, 12> kTrajectoryFields{{
     {"phase", "", "phase of the walker after the step", FieldType::int8,
      [](const TrajectorySample& s, int) { return double(s.phase); },
      [](TrajectorySample& s, int, double v) { s.phase = Phase(int(v)); }, nullptr,
-     [] { return flag_set(kPhases, phase_name); }},
+     [] { return flag_set(kPhaseNames); }},
     {"toe", "m", "toe position of each leg (NaN while it swings)", FieldType::float64,
      [](const TrajectorySample& s, int leg) { return s.toe[leg]; },
      [](TrajectorySample& s, int leg, double v) { s.toe[leg] = v; }, "leg"},
@@ -70,7 +70,7 @@ inline constexpr std::array<Field<TrajectoryEvent>, 11> kEventFields{{
     {"event_kind", "", "kind of the event", FieldType::int8,
      [](const TrajectoryEvent& e, int) { return double(e.event.kind); },
      [](TrajectoryEvent& e, int, double v) { e.event.kind = EventKind(int(v)); }, nullptr,
-     [] { return flag_set(kEventKinds, event_kind_name); }},
+     [] { return flag_set(kEventKindNames); }},
     {"event_x", "m", "horizontal position at the event, after its reset", FieldType::float64,
      [](const TrajectoryEvent& e, int) { return e.event.state.x; },
      [](TrajectoryEvent& e, int, double v) { e.event.state.x = v; }},
@@ -112,6 +112,10 @@ Dataset walk_dataset(const WalkSpec& spec, const WalkResult& result, const Prove
 /// Writes walk_dataset(spec, result, provenance) to `path` (a temporary name: see PendingOutput).
 void write_walk_file(const std::string& path, const WalkSpec& spec, const WalkResult& result,
                      const Provenance& provenance);
+
+/// {"events": [...], "samples": [...]}: the variables on `event` and `sample` of walk_dataset, a
+/// record each (a leg's values as a pair, NaN as null).
+std::string walk_json(const WalkResult& result);
 
 /// A walk file read back.
 struct WalkFile {
