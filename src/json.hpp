@@ -42,9 +42,11 @@ void add_json(Json& out, const Record& record, const std::array<Field<Record>, N
     for (int i = 0; i < width; ++i) {
       Json v = json_value(f.type, f.flags ? &flags : nullptr, f.value(record, i), f.json_digits);
       if (v.is_discarded()) continue;
-      std::string at = pointer;
-      if (const std::size_t hash = at.find('#'); hash != std::string::npos)
-        at.replace(hash, 1, std::to_string(i));
+      // Concatenated, not std::string::replace, which GCC 12 at -O3 misreads as an overlapping copy.
+      const std::size_t hash = pointer.find('#');
+      const std::string at = hash == std::string::npos
+                                 ? pointer
+                                 : pointer.substr(0, hash) + std::to_string(i) + pointer.substr(hash + 1);
       out[Json::json_pointer(at)] = std::move(v);
     }
   }
