@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
   FindFixedPointsCommand c;
   if (const int code = parse_find_fixed_points_command(argc, argv, c); code >= 0) return code;
   return run_reporting("find_fixed_points", [&] {
-    if (c.threads > 0) omp_set_num_threads(c.threads);
+    if (c.threads > 0) detail::set_max_threads(c.threads);
     install_interrupt_handler();
     const StopRequest stop = [] { return interrupted(); };
     const auto start = std::chrono::steady_clock::now();

@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
     if (const std::string problem = validate(spec); !problem.empty()) throw Error(problem);
     if (threads_option->count() > 0) {
       check_threads(threads);
-      omp_set_num_threads(threads);
+      detail::set_max_threads(threads);
     }
     if (spec.mode == "region" && output.empty()) output = "atlas.h5";
     if (!output.empty()) check_output_path(output, overwrite, {config_path});

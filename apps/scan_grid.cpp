@@ -335,7 +335,7 @@ int main(int argc, char** argv) {
     if (!team->agree(fnv1a(identity.data(), identity.size())))
       throw Error("the MPI processes read different configurations");
     ScanRun run{
-        spec, integrator, 0, spec.grid.size(), 0.0, threads > 0 ? threads : detail::omp_max_threads()};
+        spec, integrator, 0, spec.grid.size(), 0.0, threads > 0 ? threads : detail::max_threads()};
     run.processes = team->size();
     const Chunking chunks{spec.grid.size(), chunk_size};
 

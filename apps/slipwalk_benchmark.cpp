@@ -15,9 +15,6 @@
 #include <string>
 #include <type_traits>
 #include <vector>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include <slipwalk/fixed_points.hpp>
 #include <slipwalk/scan.hpp>
@@ -145,15 +142,6 @@ ScanRunMeasure measure_command(const std::string& command) {
   return m;
 }
 
-/// Sets the number of OpenMP threads of the parallel regions that follow.
-void set_threads(int n) {
-#ifdef _OPENMP
-  omp_set_num_threads(n);
-#else
-  (void)n;
-#endif
-}
-
 /// Makes the compiler keep the computation of `v` (which nothing else reads).
 template <class T>
 void keep(const T& v) {
@@ -259,7 +247,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "slipwalk_benchmark: error: --repeats must be at least 1\n");
     return 1;
   }
-  const int cores = detail::omp_max_threads();
+  const int cores = detail::max_threads();
   std::printf("slipwalk_benchmark: %s, %d threads, load average at start %s\n",
               first_line_with("/proc/cpuinfo", "model name").c_str(), cores, load_average().c_str());
 
@@ -446,8 +434,8 @@ int main(int argc, char** argv) {
     map.dt = 1e-4;
     const std::vector<VloState> starts = grid_starts(map, PointSearch{});
     const std::vector<double> energies(starts.size(), 839.0);
-    const int threads = detail::omp_max_threads();
-    set_threads(1);
+    const int threads = detail::max_threads();
+    detail::set_max_threads(1);
     const Paired newton = paired_times(
         repeats,
         [&] {
@@ -457,7 +445,7 @@ int main(int argc, char** argv) {
           keep(detail::refine_all(starts, energies, [&](std::int64_t) { return map; }, NewtonOptions{},
                                   Rk4Walkers{}, {}));
         });
-    set_threads(threads);
+    detail::set_max_threads(threads);
     std::printf(
         "\nNewton from point mode's %zu starts at E = 839 J, alpha = 1.15 rad, 1 thread, timed in turn: one "
         "stride "

@@ -12,10 +12,6 @@
 #include <utility>
 #include <vector>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 #include <slipwalk/fixed_points.hpp>
 #include <slipwalk/limits.hpp>
 #include <slipwalk/scan.hpp>
@@ -62,27 +58,21 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-/// The OpenMP threads of the calls made while it lives: `threads`, or all cores for none.
+/// The threads of the calls made while it lives: `threads`, or all cores for none.
 class Threads {
  public:
   explicit Threads(std::optional<int> threads) {
     if (threads) check(check_parameter(Parameter::threads, *threads));
-#ifdef _OPENMP
-    if (threads) omp_set_num_threads(*threads);
-#endif
-    count_ = threads ? *threads : detail::omp_max_threads();
+    if (threads) detail::set_max_threads(*threads);
+    count_ = threads ? *threads : detail::max_threads();
   }
-  ~Threads() {
-#ifdef _OPENMP
-    omp_set_num_threads(before_);
-#endif
-  }
+  ~Threads() { detail::set_max_threads(before_); }
   Threads(const Threads&) = delete;
   Threads& operator=(const Threads&) = delete;
   int count() const { return count_; }
 
  private:
-  int before_ = detail::omp_max_threads();
+  int before_ = detail::max_threads();
   int count_;
 };
 

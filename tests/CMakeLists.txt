@@ -29,7 +29,7 @@ endfunction()
 
 slipwalk_test(unit_tests SOURCES unit/grid.cpp unit/model.cpp unit/guards.cpp unit/walker.cpp unit/lockstep.cpp
                            unit/config.cpp unit/trajectory.cpp unit/scan_compare.cpp unit/files.cpp
-                           unit/input_files.cpp unit/parameters.cpp unit/json.cpp LIBRARIES slipwalk_h5)
+                           unit/input_files.cpp unit/parameters.cpp unit/json.cpp unit/walker_category.cpp LIBRARIES slipwalk_h5)
 slipwalk_test(numeric_tests SOURCES numeric/rk4_order.cpp numeric/event_location.cpp numeric/energy.cpp
                              numeric/stride_map.cpp numeric/continuity.cpp numeric/variational.cpp HEAVY)
 

@@ -20,14 +20,12 @@
 #include <complex>
 #include <cstdint>
 #include <functional>
+#include <mutex>
 #include <optional>
 #include <vector>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 #include <slipwalk/boundaries.hpp>
+#include <slipwalk/detail/parallel.hpp>
 #include <slipwalk/families.hpp>
 #include <slipwalk/fixed_points.hpp>
 
@@ -107,24 +105,22 @@ Families follow_families(const std::vector<AtlasSeed>& seeds, const AtlasOptions
   std::vector<Families> found(groups.size());
   std::int64_t done = 0;
   bool cancelled = false;
-#pragma omp parallel for schedule(dynamic, 1)
-  for (std::int64_t i = 0; i < n; ++i) {
-    bool go = true;
-#pragma omp critical(slipwalk_atlas_progress)
-    go = !cancelled;
-    if (!go) continue;
+  std::mutex progressing; // guards done, cancelled and the calls of progress
+  detail::parallel_for(std::int64_t{0}, n, {}, [&](std::int64_t i) {
+    {
+      const std::scoped_lock lock(progressing);
+      if (cancelled) return;
+    }
     const AtlasSeed& first = *groups[i].front();
     FamilyTracer<Walkers> tracer(first.settings, first.energy, o.family, walkers);
     for (const AtlasSeed* s : groups[i])
       tracer.follow(s->z, parameter_value(s->settings, s->energy, o.family.parameter));
     if (o.family.switch_branches) tracer.switch_branches();
     found[i] = tracer.families();
-#pragma omp critical(slipwalk_atlas_progress)
-    {
-      ++done;
-      if (progress && !progress(done, n)) cancelled = true;
-    }
-  }
+    const std::scoped_lock lock(progressing);
+    ++done;
+    if (progress && !progress(done, n)) cancelled = true;
+  });
   Families all;
   for (Families& f : found) detail::append_families(all, std::move(f));
   return all;
@@ -266,8 +262,7 @@ std::vector<AtlasSeed> region_seeds(const WalkSettings& base, double energy, con
   symmetric_only.symmetric_samples = o.seed_samples;
   symmetric_only.start_heights = 0;
   symmetric_only.start_velocities = 0;
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int k = 0; k < lines * points; ++k) {
+  detail::parallel_for(0, lines * points, {}, [&](int k) {
     const int line = k / points;
     const int point = k % points;
     WalkSettings s = base;
@@ -281,7 +276,7 @@ std::vector<AtlasSeed> region_seeds(const WalkSettings& base, double energy, con
         found[k].push_back({s, e, g.z});
       }
     }
-  }
+  });
   std::vector<AtlasSeed> seeds;
   for (auto& f : found) seeds.insert(seeds.end(), f.begin(), f.end());
   return seeds;

@@ -60,12 +60,9 @@
 #include <string>
 #include <vector>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 #include <slipwalk/bifurcations.hpp>
 #include <slipwalk/continuation.hpp>
+#include <slipwalk/detail/parallel.hpp>
 #include <slipwalk/families.hpp>
 #include <slipwalk/gait_system.hpp>
 
@@ -151,8 +148,7 @@ struct BifurcationSystem {
     std::vector<double> tests(n + 1);
     GaitSystem<Walkers> moved = gait;
     moved.parameter_derivatives = gait.kind == FamilyKind::symmetric;
-#pragma omp parallel for schedule(dynamic, 1) if (!omp_in_parallel_region())
-    for (Eigen::Index i = 0; i <= n; ++i) {
+    detail::parallel_for(Eigen::Index{0}, n + 1, {.nested_serial = true}, [&](Eigen::Index i) {
       if (i == 0) {
         values[0] = gait.evaluate(x);
       } else {
@@ -161,7 +157,7 @@ struct BifurcationSystem {
         values[i] = moved.evaluate(xi);
       }
       if (values[i].ok) tests[i] = test(values[i]); // some take a stride of their own
-    }
+    });
     Value v;
     v.gait = values[0];
     v.status = values[0].status;
@@ -180,15 +176,6 @@ struct BifurcationSystem {
     for (Eigen::Index i = 0; i < n; ++i) v.jacobian(m, i) = (tests[i + 1] - v.test) / difference_step;
     v.ok = true;
     return v;
-  }
-
- private:
-  static bool omp_in_parallel_region() {
-#ifdef _OPENMP
-    return omp_in_parallel() != 0;
-#else
-    return true;
-#endif
   }
 };
 

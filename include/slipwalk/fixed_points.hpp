@@ -24,6 +24,7 @@
 #include <vector>
 
 #include <slipwalk/bifurcations.hpp>
+#include <slipwalk/detail/parallel.hpp>
 #include <slipwalk/limits.hpp>
 #include <slipwalk/scan.hpp>
 #include <slipwalk/stride_map.hpp>
@@ -106,15 +107,14 @@ struct NewtonSearch {
 /// Newton (NewtonRun) from each start i at (settings_of(i), energies[i]) with `newton`; the
 /// starts skipped on a stop request come back unconverged and are discarded by the caller.
 ///
-/// RK4 walkers with the variational Jacobian run the strides of many Newton runs in lockstep
-/// lanes, a batch a thread, each thread taking starts as its lanes free; a run's next stride
-/// takes the lane of its last at once. When no run waits for a lane (the last starts have been
-/// taken), an idle lane computes a trial some run will ask for should its current trial fail
-/// (the step halved once more): the line searches of the last runs, which would otherwise leave
-/// the lanes idle, then cost a stride a step instead of one a halving. A run takes only the
-/// strides it asks for, in its own order, so each computes exactly what refine_fixed_point does
-/// from its start, and the result is the same for any thread and lane count. Other walkers
-/// refine each start with refine_fixed_point, in parallel.
+/// Lockstep walkers (supports_lockstep) with the variational Jacobian run the strides of many Newton runs in
+/// lockstep lanes, a batch a thread, each thread taking starts as its lanes free; a run's next stride takes
+/// the lane of its last at once. When no run waits for a lane (the last starts have been taken), an idle lane
+/// computes a trial some run will ask for should its current trial fail (the step halved once more): the line
+/// searches of the last runs, which would otherwise leave the lanes idle, then cost a stride a step instead
+/// of one a halving. A run takes only the strides it asks for, in its own order, so each computes exactly
+/// what refine_fixed_point does from its start, and the result is the same for any thread and lane count.
+/// Other walkers refine each start with refine_fixed_point, in parallel.
 template <class Walkers, class SettingsOf>
 std::vector<FixedPoint> refine_all(const std::vector<VloState>& starts, const std::vector<double>& energies,
                                    SettingsOf settings_of, const NewtonOptions& newton,
@@ -123,8 +123,7 @@ std::vector<FixedPoint> refine_all(const std::vector<VloState>& starts, const st
   std::vector<FixedPoint> refined(n);
   if (variational_newton<Walkers>(newton)) {
     std::atomic<std::int64_t> next_start{0};
-#pragma omp parallel
-    {
+    detail::parallel_team(0, [&] {
       std::deque<std::int64_t> ready;             // this thread's runs waiting for a lane
       std::map<std::int64_t, NewtonSearch> going; // and all of its runs not yet done (a few a lane)
       std::int64_t turn = -1;                     // whose trial a lane computed ahead last
@@ -198,14 +197,13 @@ std::vector<FixedPoint> refine_all(const std::vector<VloState>& starts, const st
         s.ahead[job.halving] = d;
       };
       Lockstep<kLanes, NewtonJob>::run(source, sink);
-    }
+    });
     return refined;
   }
-#pragma omp parallel for schedule(dynamic, 1)
-  for (std::int64_t i = 0; i < n; ++i) {
-    if (stop && stop()) continue;
+  detail::parallel_for(std::int64_t{0}, n, {}, [&](std::int64_t i) {
+    if (stop && stop()) return;
     refined[i] = refine_fixed_point(settings_of(i), energies[i], starts[i], newton, walkers);
-  }
+  });
   return refined;
 }
 
@@ -430,13 +428,13 @@ std::vector<FixedPoint> fixed_points_at(const WalkSettings& settings, double ene
   }
   // In chunks of a few lockstep batches, so that both threads and lanes have work.
   const int chunk = 4 * kLanes;
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int first = 0; first < n; first += chunk) {
-    if (stop && stop()) continue;
+  detail::parallel_for(0, (n + chunk - 1) / chunk, {}, [&](int c) {
+    if (stop && stop()) return;
+    const int first = c * chunk;
     const auto count = static_cast<std::size_t>(std::min(chunk, n - first));
     strides(settings, energy, std::span<const VloState>(zs).subspan(first, count),
             std::span<Stride>(ps).subspan(first, count), walkers);
-  }
+  });
   for (int i = 0; i + 1 < n; ++i) {
     if (ps[i].status != Status::ok || ps[i + 1].status != Status::ok) continue;
     const double ga = ps[i].next.y - ys[i];

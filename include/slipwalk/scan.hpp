@@ -1,26 +1,23 @@
 #pragma once
 /// \file
 /// The scan driver: every configuration of a grid walked for a number of strides, then the
-/// seed's survival test on those that completed them. OpenMP over configurations; each writes
-/// only its own slots, so results are bit-identical for any thread count and any index range.
+/// seed's survival test on those that completed them. Threads over configurations (detail/parallel.hpp); each
+/// writes only its own slots, so results are bit-identical for any thread count and any index range.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <mutex>
 #include <numbers>
 #include <optional>
 #include <string>
 #include <string_view>
-#include <type_traits>
 #include <utility>
 #include <vector>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
+#include <slipwalk/detail/parallel.hpp>
 #include <slipwalk/grid.hpp>
 #include <slipwalk/limits.hpp>
 #include <slipwalk/lockstep.hpp>
@@ -132,7 +129,7 @@ struct ScanResults {
 };
 
 struct ScanOptions {
-  int threads = 0; ///< 0: OpenMP's default
+  int threads = 0; ///< 0: detail::max_threads()
   /// Called from one thread now and then with the number of configurations done; returning
   /// false cancels the scan (configurations not yet started stay `not_run`).
   std::function<bool(std::int64_t done)> progress;
@@ -156,14 +153,6 @@ struct VloRecorder {
     step_length[e.count - 1] = e.step_length;
   }
 };
-
-#ifdef _OPENMP
-inline int omp_max_threads() { return omp_get_max_threads(); }
-inline int omp_thread() { return omp_get_thread_num(); }
-#else
-inline int omp_max_threads() { return 1; }
-inline int omp_thread() { return 0; }
-#endif
 
 inline WalkSettings walk_settings(const ScanSpec& spec, double alpha, double dt, Goal goal) {
   return {spec.model, alpha, spec.rules, dt, spec.max_stride_time, goal, spec.locate_events};
@@ -256,10 +245,10 @@ bool run_scan_lockstep(const ScanSpec& spec, std::int64_t begin, std::int64_t en
   // A configuration is done when its last run has ended.
   const auto finished = [&] {
     const std::int64_t count = done.fetch_add(1, std::memory_order_relaxed) + 1;
-    if (options.progress && omp_thread() == 0 && !options.progress(count)) cancelled = true;
+    if (options.progress && thread_number() == 0 && !options.progress(count)) cancelled = true;
   };
-#pragma omp parallel num_threads(threads)
-  {
+  std::mutex adding_use;
+  parallel_team(threads, [&] {
     const LaneUse strides = Lockstep<L, StrideJob>::run(
         [&](std::optional<StrideJob>& job) {
           const std::int64_t n = next_stride.fetch_add(1, std::memory_order_relaxed);
@@ -272,7 +261,7 @@ bool run_scan_lockstep(const ScanSpec& spec, std::int64_t begin, std::int64_t en
           record_strides(job.walker, job.n, r);
           if (!tests_survival(spec, r, job.n)) finished();
         });
-#pragma omp barrier
+    team_barrier();
     const LaneUse survival = Lockstep<L, SurvivalJob>::run(
         [&](std::optional<SurvivalJob>& job) {
           std::int64_t n = next_survival.fetch_add(1, std::memory_order_relaxed);
@@ -288,13 +277,11 @@ bool run_scan_lockstep(const ScanSpec& spec, std::int64_t begin, std::int64_t en
           finished();
         });
     if (use != nullptr) {
-#pragma omp critical(slipwalk_lane_use)
-      {
-        use->pack_steps += strides.pack_steps + survival.pack_steps;
-        use->lane_steps += strides.lane_steps + survival.lane_steps;
-      }
+      const std::scoped_lock lock(adding_use);
+      use->pack_steps += strides.pack_steps + survival.pack_steps;
+      use->lane_steps += strides.lane_steps + survival.lane_steps;
     }
-  }
+  });
   return !cancelled.load();
 }
 
@@ -317,29 +304,28 @@ void run_configuration(const ScanSpec& spec, std::int64_t n, ScanResults& r, con
 }
 
 /// Runs configurations [begin, end) of `spec` into `r`, which must hold them (r.first <= begin,
-/// end <= r.first + r.size); returns false if cancelled. `walkers` is
-/// called from several threads at once. RK4 walkers run in lockstep batches (lockstep.hpp);
-/// others one configuration at a time.
+/// end <= r.first + r.size); returns false if cancelled. `walkers` is called from several
+/// threads at once. A lockstep factory's walkers (supports_lockstep) run in lockstep batches
+/// (lockstep.hpp); others one configuration at a time.
 template <class Walkers = Rk4Walkers>
 bool run_scan(const ScanSpec& spec, std::int64_t begin, std::int64_t end, ScanResults& r,
               const ScanOptions& options = {}, const Walkers& walkers = {}) {
-  const int threads = options.threads > 0 ? options.threads : detail::omp_max_threads();
-  if constexpr (std::is_same_v<Walkers, Rk4Walkers>) {
+  const int threads = options.threads > 0 ? options.threads : detail::max_threads();
+  if constexpr (supports_lockstep<Walkers>) {
     return detail::run_scan_lockstep(spec, begin, end, r, options, threads);
   } else {
     std::atomic<std::int64_t> done{0};
     std::atomic<bool> cancelled{false};
     // Dynamic scheduling in small chunks: a configuration that fails at once costs microseconds,
     // one that walks its strides a thousand times more, and they cluster on the grid.
-#pragma omp parallel for schedule(dynamic, 16) num_threads(threads)
-    for (std::int64_t n = begin; n < end; ++n) {
-      if (cancelled.load(std::memory_order_relaxed)) continue;
+    detail::parallel_for(begin, end, {.chunk = 16, .threads = threads}, [&](std::int64_t n) {
+      if (cancelled.load(std::memory_order_relaxed)) return;
       run_configuration(spec, n, r, walkers);
       const std::int64_t finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
-      if (options.progress && detail::omp_thread() == 0 && !options.progress(finished)) {
+      if (options.progress && detail::thread_number() == 0 && !options.progress(finished)) {
         cancelled.store(true, std::memory_order_relaxed);
       }
-    }
+    });
     return !cancelled.load();
   }
 }

@@ -15,3 +15,4 @@
 #include <slipwalk/stride_map.hpp>
 #include <slipwalk/trajectory.hpp>
 #include <slipwalk/walker.hpp>
+#include <slipwalk/walker_category.hpp>

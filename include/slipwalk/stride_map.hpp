@@ -26,7 +26,6 @@
 #include <optional>
 #include <span>
 #include <string_view>
-#include <type_traits>
 
 #include <slipwalk/enum_names.hpp>
 #include <slipwalk/events.hpp>
@@ -159,12 +158,12 @@ Stride walker_stride(const WalkSettings& settings, double energy, VloState z, co
 }
 } // namespace detail
 
-/// P at each of `zs`, into `out` (as many): RK4 walkers in one lockstep batch of L lanes, other
-/// walkers one after the other.
+/// P at each of `zs`, into `out` (as many): the walkers of a lockstep factory
+/// (supports_lockstep) in one lockstep batch of L lanes, other walkers one after the other.
 template <class Walkers = Rk4Walkers, int L = kLanes>
 void strides(const WalkSettings& settings, double energy, std::span<const VloState> zs, std::span<Stride> out,
              const Walkers& walkers = {}) {
-  if constexpr (std::is_same_v<Walkers, Rk4Walkers>) {
+  if constexpr (supports_lockstep<Walkers>) {
     WalkSettings one = settings;
     one.goal = {1, 0};
     std::size_t next = 0;
@@ -184,14 +183,15 @@ void strides(const WalkSettings& settings, double energy, std::span<const VloSta
 }
 
 /// P(z): one stride from the VLO state `z` at energy `energy` [J]. Only `settings`' goal is
-/// ignored (it is one stride). An RK4 walker takes it in a lockstep of one lane, whose loop
+/// ignored (it is one stride). A lockstep factory's walker takes it in a lockstep of one lane, whose loop
 /// between events (the flow in locals, the lanes' step check) is faster than the walker's own
 /// step() and gives the same stride bit for bit.
 template <class Walkers = Rk4Walkers>
 Stride stride(const WalkSettings& settings, double energy, VloState z, const Walkers& walkers = {}) {
-  if constexpr (std::is_same_v<Walkers, Rk4Walkers>) {
+  if constexpr (supports_lockstep<Walkers>) {
     Stride result;
-    strides<Rk4Walkers, 1>(settings, energy, std::span<const VloState>(&z, 1), std::span<Stride>(&result, 1));
+    strides<Walkers, 1>(settings, energy, std::span<const VloState>(&z, 1), std::span<Stride>(&result, 1),
+                        walkers);
     return result;
   } else {
     return detail::walker_stride(settings, energy, z, walkers);
@@ -224,7 +224,8 @@ StrideJacobian stride_jacobian(const WalkSettings& settings, double energy, VloS
 /// How stride_derivatives computes its derivatives.
 enum class JacobianMethod : std::int8_t {
   /// The variational equations along the RK4 steps of the stride itself (variational.hpp): one
-  /// stride, exact to RK4's accuracy. RK4 walkers only; others fall back to differences.
+  /// stride, exact to RK4's accuracy. Lockstep walkers only (supports_lockstep); others fall back
+  /// to differences.
   variational,
   /// Central differences of P with steps h and h/2, Richardson-extrapolated (which cancels their
   /// h^2 error): 4 strides a column at each step. The cross-check.
@@ -322,7 +323,7 @@ template <class Walkers = Rk4Walkers>
 StrideDerivatives stride_derivatives(const WalkSettings& settings, double energy, VloState z,
                                      ParameterSet parameters = {}, const DerivativeOptions& options = {},
                                      const Walkers& walkers = {}) {
-  if constexpr (std::is_same_v<Walkers, Rk4Walkers>) {
+  if constexpr (supports_lockstep<Walkers>) {
     if (options.method == JacobianMethod::variational) {
       // Only the columns asked for: each costs as much as a column of dP/dz. One or two
       // parameters (a family, a curve) get a tangent of their own size.
@@ -406,7 +407,7 @@ struct NewtonOptions {
   double tolerance = info(Parameter::tolerance).default_value; ///< on max(|P_y - y| [m], |P_vy - vy| [m/s])
   int max_iterations = 30;
   double max_step = 0.05; ///< bound on a step's largest component [m, m/s]
-  /// How the Jacobian is computed (variational for RK4 walkers; differences otherwise).
+  /// How the Jacobian is computed (variational for lockstep walkers; differences otherwise).
   JacobianMethod jacobian = JacobianMethod::variational;
   double difference_step =
       info(Parameter::difference_step).default_value; ///< differences: h of the Jacobian [m, m/s]
@@ -587,7 +588,7 @@ class NewtonRun {
 /// Whether refine_fixed_point takes its Jacobian from the variational equations.
 template <class Walkers>
 constexpr bool variational_newton(const NewtonOptions& options) {
-  return std::is_same_v<Walkers, Rk4Walkers> && options.jacobian == JacobianMethod::variational;
+  return supports_lockstep<Walkers> && options.jacobian == JacobianMethod::variational;
 }
 
 /// Newton's method (NewtonRun) from `start`, its strides one at a time.

@@ -25,6 +25,7 @@
 #include <slipwalk/guards.hpp>
 #include <slipwalk/phase_machine.hpp>
 #include <slipwalk/rk4.hpp>
+#include <slipwalk/walker_category.hpp>
 
 namespace slipwalk {
 
@@ -155,8 +156,11 @@ using Walker = BasicWalker<NoTangent>;
 
 /// Makes RK4 walkers, for the scan driver and the stride map. Another integrator's factory (the
 /// CVODE cross-check) returns its own walker type with the same interface: run(observer), run(),
-/// status(), strides(), steps(), time(), max_energy_error(), integration_steps().
+/// status(), strides(), steps(), time(), max_energy_error(), integration_steps(). Its category
+/// lets the lockstep lanes run its walkers (walker_category.hpp).
 struct Rk4Walkers {
+  using category = lockstep_walkers_tag;
+
   Walker operator()(const WalkSettings& settings, double energy, VloState start) const {
     return Walker(settings, energy, start);
   }
