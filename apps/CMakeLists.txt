@@ -1,6 +1,7 @@
 # The apps' command lines, parsed and validated apart from their runs (<app>_command.cpp), so
 # that the fuzz targets (tests/fuzz) call the very parsing the apps do.
 add_library(slipwalk_commands STATIC walk_command.cpp find_fixed_points_command.cpp compare_scans_command.cpp
+                                     scan_grid_command.cpp gait_atlas_command.cpp
                                      $<$<BOOL:${SLIPWALK_WITH_CVODE}>:step_size_study_command.cpp>)
 target_include_directories(slipwalk_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(slipwalk_commands PUBLIC slipwalk_cli)

@@ -2,6 +2,8 @@
 // Not a test: it asserts nothing, it measures. Each figure is the median of several runs, and
 // the comparisons (lockstep against one walker at a time, against a Boost.Odeint loop, 1 thread
 // against all) are ratios within one run of this program, since the machine may be shared.
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <string>
@@ -34,6 +37,11 @@ struct Timing {
   double cpu;
 };
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
 /// Median wall and CPU seconds of `repeats` calls of f.
 Timing median_time(int repeats, const std::function<void()>& f) {
   std::vector<double> wall, cpu;
@@ -44,9 +52,7 @@ Timing median_time(int repeats, const std::function<void()>& f) {
     wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     cpu.push_back(double(std::clock() - c0) / CLOCKS_PER_SEC);
   }
-  std::sort(wall.begin(), wall.end());
-  std::sort(cpu.begin(), cpu.end());
-  return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
+  return {median(wall), median(cpu)};
 }
 
 /// Two computations timed in turn, `repeats` times each, so that both see the same state of a
@@ -64,10 +70,6 @@ Paired paired_times(int repeats, const std::function<void()>& a, const std::func
     tb.push_back(median_time(1, b).wall);
     ratio.push_back(tb.back() / ta.back());
   }
-  const auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
   return {median(ta), median(tb), median(ratio)};
 }
 
@@ -302,6 +304,37 @@ int main(int argc, char** argv) {
   std::printf(
       "  lockstep / one at a time, 1 thread: %.2fx faster; parallel efficiency on %d threads: %.0f %%\n",
       one_at_a_time.wall / lockstep_1.wall, cores, 100.0 * lockstep_1.wall / (cores * lockstep_all.wall));
+  {
+    // The whole scan_grid process on one thread (start-up, the journal, the file written) against
+    // the scan alone on one thread, in turn: CPU seconds, which other load on the machine does
+    // not inflate as it does wall time.
+    char folder[] = "/tmp/slipwalk_benchmark_XXXXXX";
+    if (mkdtemp(folder) == nullptr) {
+      std::printf("  whole scan_grid process: no temporary folder\n");
+    } else {
+      const std::string out = std::string(folder) + "/scan.h5";
+      const std::vector<std::string> command{SLIPWALK_SCAN_GRID, "--threads", "1", "-q",
+                                             "--overwrite",      "-o",        out};
+      std::vector<double> alone, whole, ratio;
+      for (int i = 0; i < repeats; ++i) {
+        alone.push_back(thread_cpu_seconds([&] {
+          ScanResults x(spec);
+          run_scan(spec, 0, spec.grid.size(), x, {1, {}});
+        }));
+        whole.push_back(process_cpu_seconds(command));
+        ratio.push_back(whole.back() / alone.back());
+      }
+      std::filesystem::remove_all(folder);
+      if (*std::min_element(whole.begin(), whole.end()) < 0.0) {
+        std::printf("  whole scan_grid process: it failed (%s)\n", SLIPWALK_SCAN_GRID);
+      } else {
+        std::printf(
+            "  whole scan_grid process, 1 thread (start-up, journal, file written): %.3f s CPU; the scan "
+            "alone %.3f s CPU: %.3fx\n",
+            median(whole), median(alone), median(ratio));
+      }
+    }
+  }
 #ifdef SLIPWALK_WITH_ODEINT
   {
     ScanSpec strides_only;

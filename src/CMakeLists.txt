@@ -62,11 +62,11 @@ if(SLIPWALK_BUILD_APPS)
   target_include_directories(slipwalk_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(slipwalk_cli INTERFACE slipwalk_io CLI11::CLI11)
 endif()
-# The processes of one scan (scan_team.hpp): MPI where built, else one process. Only scan_grid
-# links it, so MPI reaches nothing else.
+# The processes of one scan (scan_team.hpp): MPI where built, else one process; and the scan
+# that runs over them (scan_campaign.hpp). Only scan_grid links it, so MPI reaches nothing else.
 if(SLIPWALK_BUILD_APPS)
-  add_library(slipwalk_team STATIC scan_team.cpp)
-  target_link_libraries(slipwalk_team PUBLIC slipwalk_io PRIVATE $<$<BOOL:${SLIPWALK_WITH_MPI}>:MPI::MPI_CXX>)
+  add_library(slipwalk_team STATIC scan_team.cpp scan_campaign.cpp)
+  target_link_libraries(slipwalk_team PUBLIC slipwalk_cli PRIVATE $<$<BOOL:${SLIPWALK_WITH_MPI}>:MPI::MPI_CXX>)
   target_compile_definitions(slipwalk_team PRIVATE SLIPWALK_WITH_MPI=$<BOOL:${SLIPWALK_WITH_MPI}>)
   slipwalk_target_flags(slipwalk_team)
 endif()

@@ -71,6 +71,9 @@ target_compile_definitions(scale_tests PRIVATE SLIPWALK_SCAN_GRID="$<TARGET_FILE
                                                SLIPWALK_CHECK_AXES="${CMAKE_CURRENT_SOURCE_DIR}/apps/check_axes.py")
 target_link_libraries(scale_tests PRIVATE slipwalk_io)
 add_dependencies(scale_tests scan_grid find_fixed_points)
+# The scan campaign in one process, kept in memory and streamed through its journal.
+slipwalk_test(campaign_tests SOURCES apps/scan_campaign.cpp LIBRARIES slipwalk_team)
+
 # scan_grid under mpirun (label mpi; the options OpenMPI needs as root, in a container and on 2
 # cores are on the tests' own command lines, scan_mpi_app.cpp).
 if(SLIPWALK_WITH_MPI AND MPIEXEC_EXECUTABLE)

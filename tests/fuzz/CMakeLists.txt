@@ -18,10 +18,12 @@ endfunction()
 
 slipwalk_fuzz_target(config fuzz_config.cpp slipwalk_io)
 
-set(commands walk find_fixed_points compare_scans)
+set(commands walk find_fixed_points compare_scans scan_grid gait_atlas)
 set(walk_type WalkCommand)
 set(find_fixed_points_type FindFixedPointsCommand)
 set(compare_scans_type CompareScansCommand)
+set(scan_grid_type ScanGridCommand)
+set(gait_atlas_type GaitAtlasCommand)
 set(step_size_study_type StepSizeStudyCommand)
 if(SLIPWALK_WITH_CVODE)
   list(APPEND commands step_size_study)

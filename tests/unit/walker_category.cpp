@@ -88,7 +88,7 @@ TEST_CASE("A stride and Newton take the lanes for a lockstep factory", "[walker_
   settings.touchdown_angle = 1.068;
   settings.dt = 1e-4;
   const double energy = 839.0;
-  const VloState z{0.98, 0.0};
+  const VloState z{0.994, 0.0}; // near the gait at 0.9944 m
   std::atomic<int> made{0};
   const Stride lanes = stride(settings, energy, z, CountedRk4Walkers{{}, &made});
   CHECK(made == 0);
