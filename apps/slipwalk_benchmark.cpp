@@ -106,7 +106,8 @@ struct ScanRunMeasure {
   double wall = 0.0;
   double steps = 0.0;
   double peak_rss_mib = 0.0;
-  bool ok = false; ///< exit status 0
+  double cpu = 0.0; ///< user and system CPU seconds
+  bool ok = false;  ///< exit status 0
 };
 
 /// Runs `command` through the shell, which execs it, so that the rusage wait4 gives is the
@@ -140,6 +141,7 @@ ScanRunMeasure measure_command(const std::string& command) {
   if (::wait4(pid, &status, 0, &u) != pid) return m;
   m.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   m.peak_rss_mib = u.ru_maxrss / 1024.0;
+  m.cpu = double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
   m.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
   return m;
 }
@@ -313,19 +315,22 @@ int main(int argc, char** argv) {
       std::printf("  whole scan_grid process: no temporary folder\n");
     } else {
       const std::string out = std::string(folder) + "/scan.h5";
-      const std::vector<std::string> command{SLIPWALK_SCAN_GRID, "--threads", "1", "-q",
-                                             "--overwrite",      "-o",        out};
+      const std::string command =
+          std::string(SLIPWALK_SCAN_GRID) + " --threads 1 -q --overwrite -o " + out + " > /dev/null";
       std::vector<double> alone, whole, ratio;
+      bool ok = true;
       for (int i = 0; i < repeats; ++i) {
-        alone.push_back(thread_cpu_seconds([&] {
-          ScanResults x(spec);
-          run_scan(spec, 0, spec.grid.size(), x, {1, {}});
-        }));
-        whole.push_back(process_cpu_seconds(command));
+        alone.push_back(median_time(1, [&] {
+                          ScanResults x(spec);
+                          run_scan(spec, 0, spec.grid.size(), x, {1, {}});
+                        }).cpu);
+        const ScanRunMeasure m = measure_command(command);
+        ok = ok && m.ok;
+        whole.push_back(m.cpu);
         ratio.push_back(whole.back() / alone.back());
       }
       std::filesystem::remove_all(folder);
-      if (*std::min_element(whole.begin(), whole.end()) < 0.0) {
+      if (!ok) {
         std::printf("  whole scan_grid process: it failed (%s)\n", SLIPWALK_SCAN_GRID);
       } else {
         std::printf(
