@@ -141,7 +141,8 @@ ScanRunMeasure measure_command(const std::string& command) {
   if (::wait4(pid, &status, 0, &u) != pid) return m;
   m.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   m.peak_rss_mib = u.ru_maxrss / 1024.0;
-  m.cpu = double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  m.cpu =
+      double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
   m.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
   return m;
 }

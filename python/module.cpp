@@ -222,9 +222,9 @@ within the scan's bounds; a problem raises slipwalk.Error), a chunk of configura
 time, then opened lazily as an xarray.Dataset (netCDF4 engine): variables are read when used,
 so close it, or open it in a `with` block, when done.)");
 
-  m.def("gait_atlas", &InCLocale<&gait_atlas>::call, py::arg("config") = std::string(), py::arg("energy") = py::none(),
-        py::arg("alpha") = py::none(), py::arg("model") = py::none(), py::arg("vary") = py::none(),
-        py::arg("region") = py::none(),
+  m.def("gait_atlas", &InCLocale<&gait_atlas>::call, py::arg("config") = std::string(),
+        py::arg("energy") = py::none(), py::arg("alpha") = py::none(), py::arg("model") = py::none(),
+        py::arg("vary") = py::none(), py::arg("region") = py::none(),
         py::arg("ranges") = std::map<std::string, std::pair<double, double>>{}, py::arg("start") = py::none(),
         py::arg("threads") = py::none(),
         R"(Families of periodic gaits by continuation and (with region) the curves bounding stable

@@ -418,7 +418,8 @@ class FamilyTracer {
       const auto height = [&](const Point& p) { return height_(p); };
       ends.check(EndReason::reaches_l0, height(a), height(b), height);
       if (b.value.z.vy <= 0.0) {
-        ends.check(EndReason::reaches_touchdown_height, touchdown_margin(a), touchdown_margin(b), touchdown_margin);
+        ends.check(EndReason::reaches_touchdown_height, touchdown_margin(a), touchdown_margin(b),
+                   touchdown_margin);
       }
     }
 
