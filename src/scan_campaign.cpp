@@ -33,6 +33,24 @@ void copy_into(ScanResults& part, ScanResults& all) {
   }
 }
 
+/// Throws Error unless the results `r` of chunk c, read back from the journal, hold at their
+/// first configuration what that configuration computes now, bit for bit. A record's checks
+/// (checksum, bounds, each configuration's start) cannot tell apart chunks whose starts agree,
+/// such as two that differ only in energy or in a model parameter; a result recomputed can, and
+/// costs one configuration of a chunk's hundreds or thousands.
+void check_recomputed(const ScanRun& run, const Chunking& chunks, std::int64_t c, ScanResults& r) {
+  const std::int64_t first = chunks.begin(c);
+  ScanResults again(run.spec, first, 1);
+  run_scan(run.integrator, run.spec, first, first + 1, again, {1, {}});
+  for (const ResultField& f : kResultFields) {
+    const std::size_t bytes = f.element_size() * static_cast<std::size_t>(f.width(r.strides));
+    if (std::memcmp(f.data(again), f.data(r), bytes) != 0) {
+      throw Error("the partial scan's chunk " + std::to_string(c) + " does not hold its configurations' " +
+                  std::string(f.name) + ": it is damaged or from another scan; start over with --overwrite");
+    }
+  }
+}
+
 /// The whole scan on rank 0 (which also hands the other ranks their chunks): returns the exit
 /// code. The journal holds every chunk completed, by whichever process; `all`, where the results
 /// fit in memory, holds them too.
@@ -47,6 +65,7 @@ int lead_scan(ScanTeam& team, ScanRun& run, ScanJournal& journal, const ScanCamp
       if (!journal.done(c)) continue;
       ScanResults r = chunk_results(spec, chunks, c);
       journal.read(c, r);
+      check_recomputed(run, chunks, c, r);
       copy_into(r, *all);
     }
   }
@@ -127,6 +146,7 @@ int lead_scan(ScanTeam& team, ScanRun& run, ScanJournal& journal, const ScanCamp
           if (interrupted()) throw Interrupted();
           ScanResults r = chunk_results(spec, chunks, c);
           journal.read(c, r);
+          check_recomputed(run, chunks, c, r);
           file.write(r);
           add_to_summary(summary, r);
         }

@@ -224,6 +224,41 @@ TEST_CASE(
   CHECK_THROWS_WITH(reopened.read(1, back), Catch::Contains("a start other than its own"));
 }
 
+TEST_CASE("A chunk filed as another whose starts are the same is refused on resume",
+          "[app][scan_grid][journal][bad-input]") {
+  // Two energies, a chunk each: the chunks' starts (y0, vy0) are the same, so the record's own
+  // checks pass a chunk filed under the other's index; its first configuration, recomputed,
+  // tells them apart.
+  const ScratchDir dir;
+  const std::string out = (dir / "out.h5").string();
+  const fs::path journal = out + ".partial";
+  ScanSpec spec = tiny_spec();
+  spec.grid.energy = {810.0, 840.0, 2};
+  const Chunking chunks{spec.grid.size(), 12};
+  REQUIRE(chunks.count() == 2);
+  const std::string identity = scan_identity(spec, {}, 12);
+  ScanResults low(spec, chunks.begin(0), 12);
+  run_scan(spec, chunks.begin(0), chunks.end(0), low);
+  {
+    ScanJournal j = ScanJournal::create(journal.string(), identity, spec, 12);
+    low.first = chunks.begin(1);
+    j.append(1, low);
+  }
+  CHECK(ScanJournal::open(journal.string(), identity, spec, 12).chunks_done() == 1);
+  const std::string before = read_text(journal);
+  const Run r = run(kScanGrid +
+                    " --energy-count 2 --energy-min 810 --energy-max 840 --alpha-count 4 --alpha-min 1.05 "
+                    "--alpha-max 1.25 --y0-count 3 --chunk-size 12 -q --resume -o " +
+                    out);
+  INFO("stderr: " << r.err);
+  CHECK(r.exit_code == 1);
+  CHECK(lines(r.err) == 1);
+  CHECK(r.err.find("the partial scan's chunk 1 does not hold its configurations'") != std::string::npos);
+  CHECK(r.err.find("--overwrite") != std::string::npos);
+  CHECK(names_in(dir.path()) == std::vector<std::string>{"out.h5.partial"});
+  CHECK(read_text(journal) == before);
+}
+
 TEST_CASE("A CVODE scan resumed with a tolerance differing in its seventh digit is another scan",
           "[app][scan_grid][journal][cvode]") {
   Integrator cvode;
