@@ -52,6 +52,10 @@ int parse_find_fixed_points_command(int argc, const char* const* argv, FindFixed
   CLI::Option* rules_option = app.add_option("--rules", rules, "rule set in point mode: physical or seed");
   app.add_option("--guess", guesses, "a further Newton start Y,VY [m, m/s] (point mode; repeatable)")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  std::string config_path;
+  app.add_option("--config", config_path,
+                 "experiment file (TOML) in point mode: its [model] table and rules; command-line options "
+                 "override them");
   Overrides<WalkSettings> model_options;
   add_model_options(app, model_options, [](WalkSettings& s) -> ModelParameters& { return s.model; });
   app.add_option("--map-dt", c.map_dt,
@@ -89,13 +93,20 @@ int parse_find_fixed_points_command(int argc, const char* const* argv, FindFixed
     if (c.point_mode && (energy_option->count() == 0 || alpha_option->count() == 0)) {
       throw Error("point mode needs both --energy and --alpha");
     }
-    if (!c.point_mode && (rules_option->count() > 0 || !guesses.empty())) {
-      throw Error("--rules and --guess are for point mode; a scan file brings its own rules");
+    if (!c.point_mode && (rules_option->count() > 0 || !guesses.empty() || !config_path.empty())) {
+      throw Error(
+          "--rules, --guess and --config are for point mode; a scan file brings its own model and rules");
     }
     integrator_options.check();
     choose_jacobian(c.newton, c.integrator, jacobian, difference_step);
     if (threads_option->count() > 0) check_threads(c.threads);
     if (c.point_mode) {
+      if (!config_path.empty()) {
+        const ModelConfig config =
+            read_model_config(config_path, "find_fixed_points", {c.point.model, c.point.rules});
+        c.point.model = config.model;
+        c.point.rules = *config.rules;
+      }
       model_options.apply(c.point);
       if (rules_option->count() > 0) c.point.rules = parse_rules(rules);
       c.point.dt = c.map_dt;
@@ -113,7 +124,7 @@ int parse_find_fixed_points_command(int argc, const char* const* argv, FindFixed
       throw Error(problem);
     }
     if (!c.point_mode && output_option->count() == 0) c.output = "fixed_points.h5";
-    if (!c.output.empty()) check_output_path(c.output, c.overwrite, {c.scan_path});
+    if (!c.output.empty()) check_output_path(c.output, c.overwrite, {c.scan_path, config_path});
     return -1;
   });
 }

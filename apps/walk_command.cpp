@@ -37,6 +37,9 @@ int parse_walk_command(int argc, const char* const* argv, WalkCommand& command) 
       ->capture_default_str();
   CLI::Option* rules_option =
       app.add_option("--rules", rules, "rule set: physical or seed")->default_str("physical");
+  std::string config_path;
+  app.add_option("--config", config_path,
+                 "experiment file (TOML): its [model] table and rules; command-line options override them");
   Overrides<WalkSpec> o;
   add_model_options(app, o, [](WalkSpec& s) -> ModelParameters& { return s.model; });
   app.add_option("-o,--output", command.output, "trajectory file (HDF5); none by default");
@@ -51,13 +54,18 @@ int parse_walk_command(int argc, const char* const* argv, WalkCommand& command) 
 
   if (const int code = parse_command_line(app, argc, argv); code >= 0) return code;
   return run_reporting("walk", [&] {
+    if (!config_path.empty()) {
+      const ModelConfig config = read_model_config(config_path, "walk", {spec.model, spec.rules});
+      spec.model = config.model;
+      spec.rules = *config.rules;
+    }
     o.apply(spec);
     if (rules_option->count() > 0) spec.rules = parse_rules(rules);
     if (const std::string problem = validate(spec); !problem.empty()) throw Error(problem);
     if (!command.output.empty() || command.json) {
       if (const std::string problem = check_trajectory_memory(spec); !problem.empty()) throw Error(problem);
     }
-    if (!command.output.empty()) check_output_path(command.output, command.overwrite);
+    if (!command.output.empty()) check_output_path(command.output, command.overwrite, {config_path});
     return -1;
   });
 }

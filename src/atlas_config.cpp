@@ -3,7 +3,9 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <functional>
 #include <numbers>
 #include <vector>
@@ -133,14 +135,20 @@ std::vector<Field> fields() {
                       s.seed_points = count(n, w, Parameter::seed_points);
                     },
                     [](const AtlasSpec& s) { return std::to_string(s.seed_points); }});
-  f.push_back(number_field(
-      "model.mass", [](auto& s) -> auto& { return s.settings.model.mass; }));
-  f.push_back(number_field(
-      "model.leg_length", [](auto& s) -> auto& { return s.settings.model.leg_length; }));
-  f.push_back(number_field(
-      "model.stiffness", [](auto& s) -> auto& { return s.settings.model.stiffness; }));
-  f.push_back(number_field(
-      "model.gravity", [](auto& s) -> auto& { return s.settings.model.gravity; }));
+  // The [model] table: a key for each of the registry's model rows, in the order the atlas
+  // files' configuration has always listed them.
+  constexpr std::array kModel{Parameter::mass, Parameter::leg_length, Parameter::stiffness,
+                              Parameter::gravity};
+  static_assert(
+      std::ranges::count_if(kParameters, [](Parameter p) { return info(p).kind == ParameterKind::model; }) ==
+          std::ptrdiff_t(kModel.size()),
+      "every model parameter has its key in the atlas's [model] table");
+  for (Parameter p : kModel) {
+    f.push_back(number_field(
+        "model." + std::string(parameter_name(p)), [p](auto& s) -> auto& {
+          return s.settings.model.*info(p).model_field;
+        }));
+  }
   for (Parameter p : kParameters) {
     const std::string name(parameter_name(p));
     const int i = index_of(p);

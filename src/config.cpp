@@ -205,6 +205,29 @@ Setter extra_axis(std::optional<Axis>& a, const std::string& source) {
   };
 }
 
+/// The `[model]` table: a number for each of the registry's model rows, by name.
+Setter model_table(ModelParameters& model, const std::string& source) {
+  std::map<std::string, Setter> setters;
+  for (Parameter p : kParameters) {
+    if (info(p).kind == ParameterKind::model)
+      setters[std::string(parameter_name(p))] = number(model_field(model, p), source);
+  }
+  return table(std::move(setters), source);
+}
+
+/// `rules = "physical"` or `"seed"`.
+Setter rules_key(Rules& rules, const std::string& source) {
+  return [&rules, source](const toml::node& n, const std::string& key) {
+    const auto v = n.as_string();
+    if (!v) throw Error(where(source, n.source()) + ": " + key + " must be a string");
+    try {
+      rules = parse_rules(v->get());
+    } catch (const Error& e) {
+      throw Error(where(source, n.source()) + ": " + e.what());
+    }
+  };
+}
+
 } // namespace
 
 std::string number_text(double v) {
@@ -233,16 +256,7 @@ Rules parse_rules(const std::string& name) {
 ScanSpec parse_scan_config(std::string_view text, const std::string& source, ScanSpec spec) {
   const toml::table document = parse_toml(text, source);
   const std::map<std::string, Setter> setters{
-      {"rules",
-       [&](const toml::node& n, const std::string& key) {
-         const auto v = n.as_string();
-         if (!v) throw Error(where(source, n.source()) + ": " + key + " must be a string");
-         try {
-           spec.rules = parse_rules(v->get());
-         } catch (const Error& e) {
-           throw Error(where(source, n.source()) + ": " + e.what());
-         }
-       }},
+      {"rules", rules_key(spec.rules, source)},
       {"strides", count(spec.strides, source)},
       {"dt", number(spec.dt, source)},
       {"survival_steps", count(spec.survival_steps, source)},
@@ -254,11 +268,7 @@ ScanSpec parse_scan_config(std::string_view text, const std::string& source, Sca
          if (!v) throw Error(where(source, n.source()) + ": " + key + " must be true or false");
          spec.locate_events = v->get();
        }},
-      {"model", table({{"mass", number(spec.model.mass, source)},
-                       {"leg_length", number(spec.model.leg_length, source)},
-                       {"stiffness", number(spec.model.stiffness, source)},
-                       {"gravity", number(spec.model.gravity, source)}},
-                      source)},
+      {"model", model_table(spec.model, source)},
       {"y0_absolute",
        [&](const toml::node& n, const std::string& key) {
          const auto v = n.as_boolean();
@@ -321,6 +331,29 @@ std::string read_config_text(const std::string& path) {
 
 ScanSpec read_scan_config(const std::string& path, ScanSpec spec) {
   return parse_scan_config(read_config_text(path), path, spec);
+}
+
+ModelConfig read_model_config(const std::string& path, const std::string& app, ModelConfig config) {
+  const toml::table document = parse_toml(read_config_text(path), path);
+  Rules rules = config.rules.value_or(Rules{});
+  const std::map<std::string, Setter> setters{
+      {"model", model_table(config.model, path)},
+      {"rules",
+       [&](const toml::node& n, const std::string& key) {
+         rules_key(rules, path)(n, key);
+         config.rules = rules;
+       }},
+  };
+  for (auto&& [key, node] : document) {
+    const auto it = setters.find(std::string(key.str()));
+    if (it == setters.end()) {
+      throw Error(where(path, key.source()) + ": " + app +
+                  " reads only the model and rules of an experiment file, not " +
+                  excerpt(std::string(key.str()), 60));
+    }
+    it->second(node, std::string(key.str()));
+  }
+  return config;
 }
 
 std::string to_toml(const ScanSpec& s) {

@@ -1,6 +1,8 @@
 """The parameter registry (slipwalk.PARAMETERS) against every app: each row offered on the
 command lines where it applies, written into the files with its units, one `[model]` table read
 alike by every app that reads an experiment file, and Python's scan() taking every scan axis."""
+import re
+
 import pytest
 
 import slipwalk
@@ -63,7 +65,7 @@ def test_the_scan_file_writes_each_axis_with_its_units(tmp_path, name):
     assert ds.sizes[name] == 2
 
 
-def test_one_model_table_is_read_alike_by_every_app_that_reads_an_experiment_file(tmp_path):
+def test_one_model_table_is_read_alike_by_every_app(tmp_path):
     model = {"mass": 75.0, "leg_length": 0.98, "stiffness": 15000.0, "gravity": 9.7}
     config = tmp_path / "model.toml"
     config.write_text("[model]\n" + "".join(f"{k} = {v}\n" for k, v in model.items()))
@@ -76,6 +78,24 @@ def test_one_model_table_is_read_alike_by_every_app_that_reads_an_experiment_fil
     atlas = app_error(GAIT_ATLAS, "--config", config, "--energy", 10, "--alpha", 1.15)
     assert atlas == app_error(FIND_FIXED_POINTS, "--energy", 10, "--alpha", 1.15, *flags)
     assert atlas != app_error(FIND_FIXED_POINTS, "--energy", 10, "--alpha", 1.15)
+    # find_fixed_points and walk read it too, as their model options say it.
+    point = ["--energy", 839, "--alpha", 1.15]
+    def gaits(*args):  # the table and summary, less the time taken
+        return re.sub(r"; [0-9.]+ s$", "", run_app(FIND_FIXED_POINTS, *point, *args), flags=re.M)
+    assert gaits("--config", config) == gaits(*flags)
+    assert gaits("--config", config) != gaits()
+    start = [*point, "--y0", 0.97, "--steps", 3]
+    assert run_app(WALK, *start, "--config", config) == run_app(WALK, *start, *flags)
+    assert run_app(WALK, *start, "--config", config) != run_app(WALK, *start)
+
+
+@pytest.mark.parametrize("app", ["walk", "find_fixed_points"])
+def test_an_app_refuses_the_keys_of_another(tmp_path, app):
+    config = tmp_path / "scan.toml"
+    config.write_text('rules = "seed"\nstrides = 3\n')
+    message = app_error(APPS[app], "--energy", 839, "--alpha", 1.15, "--y0", 0.99, "--config", config) \
+        if app == "walk" else app_error(APPS[app], "--energy", 839, "--alpha", 1.15, "--config", config)
+    assert message.endswith(f"{config}:2: {app} reads only the model and rules of an experiment file, not strides")
 
 
 def test_scan_takes_every_axis_that_scan_grid_takes(tmp_path):
