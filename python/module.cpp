@@ -238,7 +238,8 @@ Returns a dict of xarray.Datasets, "branches", "bifurcations" and "curves", equa
 those of atlas.h5 (open_atlas), the root's attributes on each.)");
 
   m.def("open_atlas", &InCLocale<&open_atlas>::call, py::arg("path"),
-        R"(An atlas file written by gait_atlas (or this module), checked (its kind, schema and groups;
-a problem raises slipwalk.Error) and read whole: a dict of xarray.Datasets, "branches",
+        R"(An atlas file written by gait_atlas (or this module), checked (its kind, schema, groups,
+every variable of their tables with its type and shape, enumerations within their flags and
+indices within the file's families and curves; a problem raises slipwalk.Error) and read whole: a dict of xarray.Datasets, "branches",
 "bifurcations" and "curves", the root's attributes on each.)");
 }

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <complex>
+#include <cstdint>
 
 #include <slipwalk/io/error.hpp>
 #include <slipwalk/io/output_file.hpp>
@@ -177,11 +178,82 @@ void write_atlas_file(const std::string& path, const AtlasReport& r, const Prove
   write_dataset(path, atlas_dataset(r, provenance));
 }
 
+namespace {
+
+/// The group `name` of `file`, with its `eig` dimension checked.
+h5::Reader atlas_group(const h5::Reader& file, const char* name) {
+  h5::Reader g(file, name);
+  if (g.index_dimension("eig", 0) != 2) throw Error(g.path() + ": eig is not the two eigenvalues");
+  return g;
+}
+
+/// `n` points' map parameters and kGaitFields (add_gait_variables), read from `g`.
+std::vector<GaitSample> read_gait_variables(const h5::Reader& g, hsize_t n) {
+  for (Parameter p : kParameters) g.read<double>(std::string(parameter_name(p)), {n});
+  std::vector<GaitSample> points(n);
+  h5::read_fields(g, kGaitFields, points, 2);
+  return points;
+}
+
+/// Throws unless each of `values` (the variable `name` of `g`) lies in [low, count).
+template <class Values>
+void check_indices(const h5::Reader& g, const std::string& name, const Values& values, std::int64_t low,
+                   std::size_t count) {
+  for (const auto v : values) {
+    if (v < low || v >= static_cast<std::int64_t>(count)) {
+      throw Error(g.path() + ": " + name + " holds " + std::to_string(v) + ", not an index below " +
+                  std::to_string(count));
+    }
+  }
+}
+
+} // namespace
+
 void check_atlas_file(const std::string& path) {
   const h5::Reader file(path);
   check_header(file, "atlas", kAtlasSchemaVersion);
-  for (const char* group : kAtlasGroups) {
-    if (!file.has(group)) throw Error(path + ": no group " + group);
+  std::size_t branch_count = 0;
+  std::size_t bifurcation_count = 0;
+  {
+    const h5::Reader g = atlas_group(file, kAtlasGroups[0]);
+    const hsize_t n = g.index_dimension("point", 0);
+    std::vector<Branch> branches(g.index_dimension("branch", 0));
+    branch_count = branches.size();
+    check_indices(g, "branch_of_point", g.read<std::int32_t>("branch_of_point", {n}), 0, branch_count);
+    std::vector<GaitSample> points = read_gait_variables(g, n);
+    h5::read_fields(g, kFamilyPointFields, points, 2);
+    h5::read_fields(g, kBranchFields, branches, 2);
+    std::vector<int> parents;
+    for (const Branch& b : branches) parents.push_back(b.parent);
+    check_indices(g, "branch_parent", parents, -1, branch_count);
+  }
+  {
+    const h5::Reader g = atlas_group(file, kAtlasGroups[1]);
+    std::vector<Bifurcation> found(g.index_dimension("bifurcation", 0));
+    bifurcation_count = found.size();
+    h5::read_fields(g, kBifurcationFields, found, 2);
+    read_gait_variables(g, found.size());
+    h5::read_fields(g, kBifurcationTestFields, found, 2);
+    std::vector<int> families;
+    for (const Bifurcation& b : found) families.push_back(b.branch);
+    check_indices(g, "branch", families, -1, branch_count);
+  }
+  {
+    const h5::Reader g = atlas_group(file, kAtlasGroups[2]);
+    const hsize_t n = g.index_dimension("curve_point", 0);
+    std::vector<BoundaryCurve> curves(g.index_dimension("curve", 0));
+    check_indices(g, "curve_of_point", g.read<std::int32_t>("curve_of_point", {n}), 0, curves.size());
+    std::vector<CurveSample> points(n);
+    read_gait_variables(g, n);
+    h5::read_fields(g, kCurvePointFields, points, 2);
+    h5::read_fields(g, kCurveFields, curves, 2);
+    std::vector<int> origins, continues;
+    for (const BoundaryCurve& c : curves) {
+      origins.push_back(c.origin);
+      continues.push_back(c.continues);
+    }
+    check_indices(g, "curve_origin", origins, -1, bifurcation_count);
+    check_indices(g, "curve_continues", continues, -1, curves.size());
   }
 }
 

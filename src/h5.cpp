@@ -526,6 +526,17 @@ Reader::Reader(const std::string& path) : path_(path) {
   if (file_.get() < 0) throw Error(path + ": cannot be opened as HDF5 (truncated or damaged?)");
 }
 
+Reader::Reader(const Reader& file, const std::string& group) : path_(file.path_ + "/" + group) {
+  if (!file.has(group)) throw Error(file.path_ + ": no group " + group);
+  {
+    const Id object(H5Oopen(file.file_.get(), group.c_str(), H5P_DEFAULT), H5Oclose);
+    if (object.get() < 0 || H5Iget_type(object.get()) != H5I_GROUP)
+      throw Error(file.path_ + ": " + group + " is not a group");
+  }
+  file_ = Id(H5Gopen2(file.file_.get(), group.c_str(), H5P_DEFAULT), H5Gclose);
+  if (file_.get() < 0) throw Error(file.path_ + ": the group " + group + " cannot be opened");
+}
+
 bool Reader::has(const std::string& name) const {
   return H5Lexists(file_.get(), name.c_str(), H5P_DEFAULT) > 0;
 }

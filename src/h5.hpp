@@ -157,6 +157,9 @@ class Reader {
  public:
   /// Opens `path`; throws if it does not exist, is not a regular file or is not an HDF5 file.
   explicit Reader(const std::string& path);
+  /// The group `group` of `file`, read as a file of its own (its variables by their names in
+  /// it); throws if there is none. Messages name it `<path>/<group>`.
+  Reader(const Reader& file, const std::string& group);
 
   bool has(const std::string& name) const;
   bool has_attribute(const std::string& name) const;

@@ -42,3 +42,32 @@ def test_open_atlas_refuses_another_kind_of_file(tmp_path):
     run_app(WALK, "--energy", 839, "--alpha", 1.068, "--y0", 0.995, "--steps", 2, "-o", path)
     with pytest.raises(slipwalk.Error, match="not a slipwalk atlas file"):
         slipwalk.open_atlas(str(path))
+
+
+@pytest.mark.parametrize("edit, says", [
+    # An index of no family, a flag outside its enumeration, a float where an enumeration was,
+    # a variable gone: each is refused before xarray reads the file.
+    (lambda f: f["branches/branch_of_point"].__setitem__(0, 99), "branches: branch_of_point holds 99"),
+    (lambda f: f["bifurcations/kind"].__setitem__(0, 42), "bifurcations: kind"),
+    (lambda f: replace(f, "branches/stable", f["branches/stable"][...].astype("f8")), "branches: stable is"),
+    (lambda f: f.__delitem__("curves/curve_kind"), "curve_kind"),
+])
+def test_open_atlas_refuses_a_damaged_file(families_file, tmp_path, edit, says):
+    import shutil
+
+    import h5py
+    path = tmp_path / "damaged.h5"
+    shutil.copy(families_file, path)
+    with h5py.File(path, "r+") as f:
+        edit(f)
+    with pytest.raises(slipwalk.Error, match=says):
+        slipwalk.open_atlas(str(path))
+
+
+def replace(f, name, values):
+    """The variable `name` of f rewritten with `values` (another type), its attributes kept."""
+    attrs = {k: v for k, v in f[name].attrs.items() if k not in ("DIMENSION_LIST",)}
+    del f[name]
+    f[name] = values
+    for k, v in attrs.items():
+        f[name].attrs[k] = v

@@ -40,5 +40,11 @@ foreach(kind scan walk fixed_points)
                              READ=read_${kind}_file)
 endforeach()
 
+# The atlas file, as Python's open_atlas checks it before xarray reads its groups (seeded with
+# an atlas file itself: the text form has no groups).
+slipwalk_fuzz_target(atlas_file fuzz_file_reader.cpp slipwalk_io)
+target_compile_definitions(fuzz_atlas_file PRIVATE READER_HEADER=<slipwalk/io/atlas_file.hpp>
+                           READ=check_atlas_file)
+
 # The journal of a scan (<output>.partial), as --resume opens it.
 slipwalk_fuzz_target(scan_journal fuzz_scan_journal.cpp slipwalk_io)

@@ -196,7 +196,8 @@ Dataset atlas_dataset(const AtlasReport& report, const Provenance& provenance);
 void write_atlas_file(const std::string& path, const AtlasReport& report, const Provenance& p);
 
 /// Throws Error naming the problem unless `path` is an atlas file of the schema this build
-/// writes, with its three groups.
+/// writes: its three groups, each variable of their field tables there with its type and shape,
+/// every enumeration within its flags and every index of a family or curve within the file's.
 void check_atlas_file(const std::string& path);
 
 /// The families, their bifurcations and the curves, in words and tables.
