@@ -3,7 +3,9 @@
 // their Python signatures (the defaults are the C++ structs' own) and documentation.
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
+
 #include <pybind11/stl.h>
+#include <algorithm>
 
 #include <map>
 #include <string>
@@ -59,31 +61,51 @@ the horizontal. Bad arguments raise slipwalk.Error, a ValueError, with the execu
   }
   m.attr("PARAMETERS") = parameters;
 
+  // Model: a keyword argument, a read-only attribute and a place in repr and == for each of the
+  // registry's model rows.
   const ModelParameters model;
-  py::class_<ModelParameters>(m, "Model", "Fixed parameters of the model; defaults are the seed's.")
-      .def(py::init([](double mass, double leg_length, double stiffness, double gravity) {
-             const CLocale c;
-             const ModelParameters p{mass, leg_length, stiffness, gravity};
-             check(validate(p));
-             return p;
-           }),
-           py::arg("mass") = model.mass, py::arg("leg_length") = model.leg_length,
-           py::arg("stiffness") = model.stiffness, py::arg("gravity") = model.gravity,
-           "mass m [kg], leg rest length l0 [m], leg stiffness k [N/m], gravity g [m/s^2]")
-      .def_readonly("mass", &ModelParameters::mass, "m [kg]")
-      .def_readonly("leg_length", &ModelParameters::leg_length, "l0, rest length of each leg [m]")
-      .def_readonly("stiffness", &ModelParameters::stiffness, "k, leg spring stiffness [N/m]")
-      .def_readonly("gravity", &ModelParameters::gravity, "g [m/s^2]")
+  std::vector<Parameter> model_rows;
+  std::string keywords;
+  for (Parameter p : kParameters) {
+    if (info(p).kind != ParameterKind::model) continue;
+    model_rows.push_back(p);
+    keywords += (keywords.empty() ? "" : ", ") + std::string(parameter_name(p)) + " [" +
+                std::string(parameter_units(p)) + "]";
+  }
+  py::class_<ModelParameters> model_class(m, "Model",
+                                          "Fixed parameters of the model; defaults are the seed's.");
+  model_class.def(py::init([model_rows](const py::kwargs& given) {
+                    const CLocale c;
+                    ModelParameters p;
+                    for (const auto& [key, value] : given) {
+                      const std::string name = py::str(key);
+                      const std::optional<Parameter> row = parse_parameter(name);
+                      if (!row || info(*row).kind != ParameterKind::model)
+                        throw py::type_error("Model() got an unexpected keyword argument '" + name + "'");
+                      model_field(p, *row) = value.cast<double>();
+                    }
+                    check(validate(p));
+                    return p;
+                  }),
+                  ("Keyword arguments, each defaulting to the seed's value: " + keywords).c_str());
+  for (Parameter p : model_rows) {
+    model_class.def_property_readonly(
+        info(p).name.data(), [p](const ModelParameters& x) { return x.*info(p).model_field; },
+        (std::string(info(p).long_name) + " [" + std::string(parameter_units(p)) + "]").c_str());
+  }
+  model_class
       .def("__repr__",
-           [](const ModelParameters& p) {
-             return "Model(mass=" + py::repr(py::float_(p.mass)).cast<std::string>() +
-                    ", leg_length=" + py::repr(py::float_(p.leg_length)).cast<std::string>() +
-                    ", stiffness=" + py::repr(py::float_(p.stiffness)).cast<std::string>() +
-                    ", gravity=" + py::repr(py::float_(p.gravity)).cast<std::string>() + ")";
+           [model_rows](const ModelParameters& x) {
+             std::string text = "Model(";
+             for (Parameter p : model_rows) {
+               text += (text.size() > 6 ? ", " : "") + std::string(parameter_name(p)) + "=" +
+                       py::repr(py::float_(x.*info(p).model_field)).cast<std::string>();
+             }
+             return text + ")";
            })
-      .def("__eq__", [](const ModelParameters& a, const ModelParameters& b) {
-        return a.mass == b.mass && a.leg_length == b.leg_length && a.stiffness == b.stiffness &&
-               a.gravity == b.gravity;
+      .def("__eq__", [model_rows](const ModelParameters& a, const ModelParameters& b) {
+        return std::all_of(model_rows.begin(), model_rows.end(),
+                           [&](Parameter p) { return a.*info(p).model_field == b.*info(p).model_field; });
       });
 
   const WalkSpec walk_defaults;

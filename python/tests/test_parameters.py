@@ -115,3 +115,14 @@ def test_a_fixed_model_parameter_overrides_the_model():
     ds = slipwalk.scan(energy=(830.0, 840.0, 2), alpha=1.15, y0_fraction=(0.0, 1.0, 2), strides=2,
                        survival_steps=0, model=slipwalk.Model(mass=70), mass=81.0)
     assert ds.attrs["mass"] == 81.0 and ds.sizes["alpha"] == 1
+
+
+def test_model_takes_each_model_row_and_nothing_else():
+    rows = [n for n, r in slipwalk.PARAMETERS.items() if r["kind"] == "model"]
+    assert rows
+    changed = {n: slipwalk.PARAMETERS[n]["default"] * 1.5 for n in rows}
+    m = slipwalk.Model(**changed)
+    assert {n: getattr(m, n) for n in rows} == changed
+    assert eval(repr(m), {"Model": slipwalk.Model}) == m
+    with pytest.raises(TypeError, match="unexpected keyword argument 'energy'"):
+        slipwalk.Model(energy=800)
