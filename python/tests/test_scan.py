@@ -1,5 +1,6 @@
 """slipwalk.scan and slipwalk.open_scan against scan_grid and its scan.h5."""
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -102,7 +103,7 @@ start = time.monotonic()
 try:
     slipwalk.scan(energy=(800, 840, 100), alpha=(1.0, 1.5, 100), y0_fraction=(0, 1, 50))
 except KeyboardInterrupt:
-    print("interrupted after %.2f s" % (time.monotonic() - start), flush=True)
+    print("interrupted at %.6f" % time.monotonic(), flush=True)
     raise
 print("finished", flush=True)
 """
@@ -110,7 +111,8 @@ print("finished", flush=True)
 
 def test_ctrl_c_interrupts_a_scan():
     """SIGINT half a second into a scan of half a million configurations (seconds of work) ends it
-    with KeyboardInterrupt within a second."""
+    with KeyboardInterrupt within a second: the scan's own stop, timed by the child on the same
+    monotonic clock, not the interpreter's exit after it, which a loaded machine may delay."""
     child = subprocess.Popen([sys.executable, "-c", CHILD], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                              text=True, env=os.environ)
     assert child.stdout.readline().strip() == "scanning"
@@ -118,9 +120,9 @@ def test_ctrl_c_interrupts_a_scan():
     sent = time.monotonic()
     child.send_signal(signal.SIGINT)
     out, err = child.communicate(timeout=60)
-    assert time.monotonic() - sent < 1.0
-    assert child.returncode != 0 and "KeyboardInterrupt" in err and "interrupted after" in out
-    assert "finished" not in out
+    assert child.returncode != 0 and "KeyboardInterrupt" in err and "finished" not in out
+    stopped = float(re.search(r"interrupted at ([0-9.]+)", out).group(1))
+    assert 0.0 < stopped - sent < 1.0
 
 
 def test_open_scan_is_lazy(tmp_path):
