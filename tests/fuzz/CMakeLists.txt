@@ -40,8 +40,7 @@ foreach(kind scan walk fixed_points)
                              READ=read_${kind}_file)
 endforeach()
 
-# The atlas file, as Python's open_atlas checks it before xarray reads its groups (seeded with
-# an atlas file itself: the text form has no groups).
+# The atlas file, as Python's open_atlas checks it before xarray reads its groups.
 slipwalk_fuzz_target(atlas_file fuzz_file_reader.cpp slipwalk_io)
 target_compile_definitions(fuzz_atlas_file PRIVATE READER_HEADER=<slipwalk/io/atlas_file.hpp>
                            READ=check_atlas_file)

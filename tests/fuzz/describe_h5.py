@@ -5,7 +5,8 @@
     /usr/bin/python3 tests/fuzz/describe_h5.py FILE.h5 > tests/fuzz/corpus/scan_file/seed
 
 One line an object: `attr NAME TYPE SHAPE VALUE...` for a root attribute, `attr VARIABLE/NAME ...`
-for a variable's, `var NAME TYPE SHAPE VALUE...` for a variable. SHAPE is `-` for a scalar or
+for a variable's, `var NAME TYPE SHAPE VALUE...` for a variable, its name a path in a group
+(`branches/y`), which the line makes. SHAPE is `-` for a scalar or
 the dimensions joined by commas. Dimension-scale bookkeeping (object references) is left out.
 """
 import sys
@@ -57,10 +58,21 @@ def attributes(obj, prefix):
 def main(path):
     with h5py.File(path, "r") as f:
         attributes(f, "")
-        for name, ds in f.items():
-            kind = type_name(ds.dtype, ds.id.get_type())
-            print(f"var {name} {kind} {shape(ds.shape)} {values(ds[()], kind)}".rstrip())
-            attributes(ds, name + "/")
+        groups = []
+
+        def describe(name, obj):
+            if isinstance(obj, h5py.Group):
+                groups.append((name, obj))
+                return
+            kind = type_name(obj.dtype, obj.id.get_type())
+            print(f"var {name} {kind} {shape(obj.shape)} {values(obj[()], kind)}".rstrip())
+            attributes(obj, name + "/")
+
+        # Variables in groups by their paths ("branches/y"), which make the groups; the groups'
+        # own attributes after them.
+        f.visititems(describe)
+        for name, group in groups:
+            attributes(group, name + "/")
 
 
 if __name__ == "__main__":

@@ -139,9 +139,13 @@ void make(hid_t file, const std::string& line) {
       for (hsize_t& c : chunk) c = std::min<hsize_t>(c, 1024);
       H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data());
     }
-    const hid_t ds = H5Dcreate2(file, name.c_str(), type.id, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    // A name "group/variable" makes the group too (an atlas file's).
+    const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+    H5Pset_create_intermediate_group(lcpl, 1);
+    const hid_t ds = H5Dcreate2(file, name.c_str(), type.id, space, lcpl, dcpl, H5P_DEFAULT);
     if (ds >= 0 && write) H5Dwrite(ds, memory, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
     if (ds >= 0) H5Dclose(ds);
+    H5Pclose(lcpl);
     H5Pclose(dcpl);
   }
   H5Sclose(space);
