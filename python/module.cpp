@@ -64,17 +64,14 @@ the horizontal. Bad arguments raise slipwalk.Error, a ValueError, with the execu
   // Model: a keyword argument, a read-only attribute and a place in repr and == for each of the
   // registry's model rows.
   const ModelParameters model;
-  std::vector<Parameter> model_rows;
   std::string keywords;
-  for (Parameter p : kParameters) {
-    if (info(p).kind != ParameterKind::model) continue;
-    model_rows.push_back(p);
+  for (Parameter p : kModelParameters) {
     keywords += (keywords.empty() ? "" : ", ") + std::string(parameter_name(p)) + " [" +
                 std::string(parameter_units(p)) + "]";
   }
   py::class_<ModelParameters> model_class(m, "Model",
                                           "Fixed parameters of the model; defaults are the seed's.");
-  model_class.def(py::init([model_rows](const py::kwargs& given) {
+  model_class.def(py::init([](const py::kwargs& given) {
                     const CLocale c;
                     ModelParameters p;
                     for (const auto& [key, value] : given) {
@@ -88,23 +85,23 @@ the horizontal. Bad arguments raise slipwalk.Error, a ValueError, with the execu
                     return p;
                   }),
                   ("Keyword arguments, each defaulting to the seed's value: " + keywords).c_str());
-  for (Parameter p : model_rows) {
+  for (Parameter p : kModelParameters) {
     model_class.def_property_readonly(
         info(p).name.data(), [p](const ModelParameters& x) { return x.*info(p).model_field; },
         (std::string(info(p).long_name) + " [" + std::string(parameter_units(p)) + "]").c_str());
   }
   model_class
       .def("__repr__",
-           [model_rows](const ModelParameters& x) {
+           [](const ModelParameters& x) {
              std::string text = "Model(";
-             for (Parameter p : model_rows) {
+             for (Parameter p : kModelParameters) {
                text += (text.size() > 6 ? ", " : "") + std::string(parameter_name(p)) + "=" +
                        py::repr(py::float_(x.*info(p).model_field)).cast<std::string>();
              }
              return text + ")";
            })
-      .def("__eq__", [model_rows](const ModelParameters& a, const ModelParameters& b) {
-        return std::all_of(model_rows.begin(), model_rows.end(),
+      .def("__eq__", [](const ModelParameters& a, const ModelParameters& b) {
+        return std::all_of(kModelParameters.begin(), kModelParameters.end(),
                            [&](Parameter p) { return a.*info(p).model_field == b.*info(p).model_field; });
       });
 

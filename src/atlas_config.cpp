@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstddef>
 #include <functional>
 #include <numbers>
 #include <vector>
@@ -139,10 +138,8 @@ std::vector<Field> fields() {
   // files' configuration has always listed them.
   constexpr std::array kModel{Parameter::mass, Parameter::leg_length, Parameter::stiffness,
                               Parameter::gravity};
-  static_assert(
-      std::ranges::count_if(kParameters, [](Parameter p) { return info(p).kind == ParameterKind::model; }) ==
-          std::ptrdiff_t(kModel.size()),
-      "every model parameter has its key in the atlas's [model] table");
+  static_assert(std::ranges::is_permutation(kModel, kModelParameters),
+                "every model parameter has its key in the atlas's [model] table");
   for (Parameter p : kModel) {
     f.push_back(number_field(
         "model." + std::string(parameter_name(p)), [p](auto& s) -> auto& {

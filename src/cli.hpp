@@ -62,8 +62,7 @@ inline std::string help_text(Parameter p) {
 /// ModelParameters that `model` picks.
 template <class Target, class Model>
 void add_model_options(CLI::App& app, Overrides<Target>& o, Model model) {
-  for (Parameter p : kParameters) {
-    if (info(p).kind != ParameterKind::model) continue;
+  for (Parameter p : kModelParameters) {
     o.template add<double>(app, "--" + std::string(info(p).flag), help_text(p),
                            [model, p](Target& t) -> double& { return model_field(model(t), p); });
   }

@@ -151,13 +151,14 @@ int as_count(const toml::node& node, const std::string& key, const std::string& 
 
 using Setter = std::function<void(const toml::node&, const std::string& key)>;
 
-// Applies each key of `table` with its setter; a key without one is an error.
+// Applies each key of `table` with its setter; a key without one is an error, "<refusal> <key>".
 void apply(const toml::table& table, const std::map<std::string, Setter>& setters, const std::string& prefix,
-           const std::string& source) {
+           const std::string& source, const std::string& refusal = "unknown key") {
   for (auto&& [key, node] : table) {
     const std::string name = prefix + std::string(key.str());
     const auto it = setters.find(std::string(key.str()));
-    if (it == setters.end()) throw Error(where(source, key.source()) + ": unknown key " + excerpt(name, 60));
+    if (it == setters.end())
+      throw Error(where(source, key.source()) + ": " + refusal + " " + excerpt(name, 60));
     it->second(node, name);
   }
 }
@@ -208,10 +209,8 @@ Setter extra_axis(std::optional<Axis>& a, const std::string& source) {
 /// The `[model]` table: a number for each of the registry's model rows, by name.
 Setter model_table(ModelParameters& model, const std::string& source) {
   std::map<std::string, Setter> setters;
-  for (Parameter p : kParameters) {
-    if (info(p).kind == ParameterKind::model)
-      setters[std::string(parameter_name(p))] = number(model_field(model, p), source);
-  }
+  for (Parameter p : kModelParameters)
+    setters[std::string(parameter_name(p))] = number(model_field(model, p), source);
   return table(std::move(setters), source);
 }
 
@@ -334,25 +333,18 @@ ScanSpec read_scan_config(const std::string& path, ScanSpec spec) {
 }
 
 ModelConfig read_model_config(const std::string& path, const std::string& app, ModelConfig config) {
-  const toml::table document = parse_toml(read_config_text(path), path);
   Rules rules = config.rules.value_or(Rules{});
+  const Setter read_rules = rules_key(rules, path);
   const std::map<std::string, Setter> setters{
       {"model", model_table(config.model, path)},
       {"rules",
        [&](const toml::node& n, const std::string& key) {
-         rules_key(rules, path)(n, key);
+         read_rules(n, key);
          config.rules = rules;
        }},
   };
-  for (auto&& [key, node] : document) {
-    const auto it = setters.find(std::string(key.str()));
-    if (it == setters.end()) {
-      throw Error(where(path, key.source()) + ": " + app +
-                  " reads only the model and rules of an experiment file, not " +
-                  excerpt(std::string(key.str()), 60));
-    }
-    it->second(node, std::string(key.str()));
-  }
+  apply(parse_toml(read_config_text(path), path), setters, "", path,
+        app + " reads only the model and rules of an experiment file, not");
   return config;
 }
 

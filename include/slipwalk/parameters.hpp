@@ -238,6 +238,21 @@ inline constexpr std::array<Parameter, kParameterCount> kParameters = [] {
   return all;
 }();
 
+/// The model's parameters (the rows of kind model), in the registry's order.
+inline constexpr int kModelParameterCount = [] {
+  int n = 0;
+  for (Parameter p : kParameters) n += kRegistry[std::size_t(p)].kind == ParameterKind::model ? 1 : 0;
+  return n;
+}();
+inline constexpr std::array<Parameter, kModelParameterCount> kModelParameters = [] {
+  std::array<Parameter, kModelParameterCount> all{};
+  std::size_t n = 0;
+  for (Parameter p : kParameters) {
+    if (kRegistry[std::size_t(p)].kind == ParameterKind::model) all[n++] = p;
+  }
+  return all;
+}();
+
 /// A set of the map's parameters, indexed by their value.
 using ParameterSet = std::bitset<kParameterCount>;
 
@@ -314,8 +329,7 @@ inline std::string check_parameter(Parameter p, double value) {
 
 /// A problem with the model's parameters in one line (their rows' ranges), or an empty string.
 inline std::string validate(const ModelParameters& model) {
-  for (Parameter p : kParameters) {
-    if (info(p).kind != ParameterKind::model) continue;
+  for (Parameter p : kModelParameters) {
     if (std::string problem = check_parameter(p, model.*info(p).model_field); !problem.empty())
       return problem;
   }
