@@ -44,6 +44,24 @@ else()
 endif()
 if(SLIPWALK_BUILD_IO)
   find_package(HDF5 REQUIRED COMPONENTS C HL)
+  # Executables link HDF5's static archives where they are installed (Debian's libhdf5-dev has
+  # them), and only the shared libraries they call: HDF5's shared library needs libcurl and some
+  # thirty libraries more, for a network driver slipwalk never uses, whose loading cost every run
+  # of an app about 9 ms of CPU time (a quarter of a short run's). The Python module keeps the
+  # shared library, which h5py shares in its process.
+  set(slipwalk_hdf5_shared ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
+  set(slipwalk_hdf5_static)
+  foreach(lib IN LISTS slipwalk_hdf5_shared)
+    string(REGEX REPLACE "\\.so$" ".a" archive "${lib}")
+    if(lib MATCHES "/libhdf5[^/]*\\.so$" AND EXISTS "${archive}")
+      list(APPEND slipwalk_hdf5_static "${archive}")
+    else()
+      list(APPEND slipwalk_hdf5_static "${lib}")
+    endif()
+  endforeach()
+  set(slipwalk_is_executable "$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>")
+  set(SLIPWALK_HDF5_LIBRARIES "$<IF:${slipwalk_is_executable},${slipwalk_hdf5_static},${slipwalk_hdf5_shared}>")
+  add_link_options("$<${slipwalk_is_executable}:LINKER:--as-needed>")
   find_package(tomlplusplus 3 REQUIRED CONFIG)
   find_package(nlohmann_json 3 REQUIRED CONFIG) # the JSON of --json, in src/ only
   # The CVODE cross-check is optional: on where SUNDIALS is found. We link only its serial

@@ -126,6 +126,11 @@ int parse_scan_grid_command(int argc, const char* const* argv, ScanGridCommand& 
       app.add_option("--chunk-size", c.chunk_size,
                      "configurations a chunk: the unit of work handed out, streamed and resumed "
                      "(default: about 1/64 of the grid, 256 to 16384)");
+  std::int64_t memory_mib = kInMemoryResultBytes >> 20;
+  app.add_option("--memory", memory_mib,
+                 "the most results held in memory [MiB]: a scan within it writes its file from memory, "
+                 "uncompressed; a larger one streams its results through the journal into a compressed file")
+      ->capture_default_str();
 
   if (const int code = parse_command_line(app, argc, argv); code >= 0) return code;
   return run_reporting("scan_grid", [&] {
@@ -141,6 +146,11 @@ int parse_scan_grid_command(int argc, const char* const* argv, ScanGridCommand& 
       throw Error("unlocated events are for RK4 only; CVODE always locates its roots");
     }
     if (threads_option->count() > 0) check_threads(c.threads);
+    if (memory_mib < 0 || memory_mib > kMaxMemoryMiB) {
+      throw Error("--memory must be between 0 and " + std::to_string(kMaxMemoryMiB) + " MiB, got " +
+                  std::to_string(memory_mib));
+    }
+    c.memory_budget = memory_mib << 20;
     if (chunk_option->count() == 0) c.chunk_size = default_chunk_size(spec.grid.size());
     if (const std::string problem = check_chunk_size(c.chunk_size, spec.grid.size()); !problem.empty()) {
       throw Error(problem);

@@ -85,7 +85,7 @@ py::object to_xarray(const Dataset& d) {
     const bool coordinate = std::find(coordinates.begin(), coordinates.end(), v.name) != coordinates.end();
     (coordinate ? coords : data_vars)[py::str(v.name)] = x;
   }
-  return xr.attr("Dataset")(data_vars, coords, attributes(d.attributes));
+  return xr.attr("Dataset")(data_vars, coords, attributes(with_units(d.attributes)));
 }
 
 py::dict to_xarray_groups(const Dataset& d) {

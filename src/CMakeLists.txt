@@ -44,7 +44,7 @@ target_compile_definitions(slipwalk_io PRIVATE ${HDF5_DEFINITIONS})
 # HDF5 by its library files, which the installed package records, so that its consumers need
 # not find HDF5 (FindHDF5 wants the C language); OpenMP by name, as its scans are compiled here
 # and an installed slipwalk::core has OpenMP only where the consumer asks for it.
-target_link_libraries(slipwalk_io PUBLIC slipwalk::core PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES}
+target_link_libraries(slipwalk_io PUBLIC slipwalk::core PRIVATE "${SLIPWALK_HDF5_LIBRARIES}"
                                                           tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
                                                           OpenMP::OpenMP_CXX)
 set_target_properties(slipwalk_io PROPERTIES EXPORT_NAME io)
@@ -67,11 +67,12 @@ endif()
 if(SLIPWALK_BUILD_APPS)
   add_library(slipwalk_team STATIC scan_team.cpp scan_campaign.cpp)
   target_link_libraries(slipwalk_team PUBLIC slipwalk_cli PRIVATE $<$<BOOL:${SLIPWALK_WITH_MPI}>:MPI::MPI_CXX>)
-  target_compile_definitions(slipwalk_team PRIVATE SLIPWALK_WITH_MPI=$<BOOL:${SLIPWALK_WITH_MPI}>)
+  # The C API only: the C++ bindings (deprecated) would be one more library to load.
+  target_compile_definitions(slipwalk_team PRIVATE SLIPWALK_WITH_MPI=$<BOOL:${SLIPWALK_WITH_MPI}> OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
   slipwalk_target_flags(slipwalk_team)
 endif()
 add_library(slipwalk_h5 INTERFACE)
 target_include_directories(slipwalk_h5 INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(slipwalk_h5 INTERFACE ${HDF5_DEFINITIONS})
-target_link_libraries(slipwalk_h5 INTERFACE slipwalk_io ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES}
+target_link_libraries(slipwalk_h5 INTERFACE slipwalk_io "${SLIPWALK_HDF5_LIBRARIES}"
                                           nlohmann_json::nlohmann_json)

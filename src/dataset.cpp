@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include <slipwalk/parameters.hpp>
+
 #include <slipwalk/io/error.hpp>
 #include <slipwalk/io/integrators.hpp>
 #include "dataset_writer.hpp"
@@ -64,10 +66,10 @@ std::vector<Attribute> header_attributes(const std::string& kind, std::int64_t s
 }
 
 std::vector<Attribute> model_attributes(const ModelParameters& model) {
-  return {{"mass", model.mass},
-          {"leg_length", model.leg_length},
-          {"stiffness", model.stiffness},
-          {"gravity", model.gravity}};
+  std::vector<Attribute> a;
+  for (const Parameter p : kModelParameters)
+    a.push_back({std::string(parameter_name(p)), model.*info(p).model_field});
+  return a;
 }
 
 std::vector<Attribute> integrator_attributes(const Integrator& integrator) {
@@ -105,6 +107,17 @@ std::string text_attribute(const Variable& v, std::string_view name) {
 }
 
 } // namespace
+
+std::vector<Attribute> with_units(const std::vector<Attribute>& attributes) {
+  std::vector<Attribute> described;
+  for (const Attribute& a : attributes) {
+    described.push_back(a);
+    const std::optional<Parameter> p = find_parameter(a.name);
+    if (p && !parameter_units(*p).empty() && !std::holds_alternative<std::string>(a.value))
+      described.push_back({a.name + "_units", std::string(parameter_units(*p))});
+  }
+  return described;
+}
 
 void write_dataset(const std::string& path, const Dataset& d) {
   h5::Writer file(path);
@@ -151,7 +164,7 @@ void write_group(h5::Writer& file, const Dataset& d, const std::string& prefix) 
   }
   for (const Dataset& g : d.groups) {
     const h5::Id group = file.group(prefix + g.name);
-    write_attributes(group.get(), g.attributes);
+    write_attributes(group.get(), with_units(g.attributes));
     write_group(file, g, prefix + g.name + "/");
   }
 }
@@ -159,7 +172,7 @@ void write_group(h5::Writer& file, const Dataset& d, const std::string& prefix) 
 } // namespace
 
 void write_into(h5::Writer& file, const Dataset& d) {
-  write_attributes(file.root(), d.attributes);
+  write_attributes(file.root(), with_units(d.attributes));
   write_group(file, d, "");
 }
 

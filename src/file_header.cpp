@@ -1,5 +1,7 @@
 #include "file_header.hpp"
 
+#include <slipwalk/parameters.hpp>
+
 #include <slipwalk/io/config.hpp>
 #include <slipwalk/io/dataset.hpp>
 #include <slipwalk/io/error.hpp>
@@ -26,8 +28,9 @@ Provenance read_provenance(const h5::Reader& file) {
 }
 
 ModelParameters read_model(const h5::Reader& file) {
-  const ModelParameters model{file.double_attribute("mass"), file.double_attribute("leg_length"),
-                              file.double_attribute("stiffness"), file.double_attribute("gravity")};
+  ModelParameters model;
+  for (const Parameter p : kModelParameters)
+    model_field(model, p) = file.double_attribute(std::string(parameter_name(p)));
   if (const std::string problem = validate(model); !problem.empty())
     throw Error(file.path() + ": " + problem);
   return model;

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <new>
+#include <numeric>
 #include <type_traits>
 
 #include <slipwalk/io/error.hpp>
@@ -34,6 +35,9 @@ const SilenceHdf5 silence_hdf5;
 /// The longest string attribute a reader accepts [bytes]: a configuration or a command line is
 /// a few kilobytes; this bounds what a hostile file can make us allocate.
 constexpr std::size_t kMaxStringAttribute = 4u << 20;
+
+/// The size below which a variable is stored whole, uncompressed [bytes].
+constexpr std::size_t kSmallVariableBytes = 16u << 10;
 
 /// The most a byte of stored data can expand to when read [bytes]: deflate's limit is 1032:1,
 /// shuffling does not change the size. A variable that claims more values than its storage
@@ -346,9 +350,13 @@ Id Writer::create_dataset(const std::string& name, hid_t type, const std::vector
   check(space.get(), "create the dataspace of " + name);
   Id dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "create dataset properties"), H5Pclose);
   // Chunks of whole trailing dimensions, as many leading rows as fit in about 1 MiB. An empty
-  // variable (no fixed points found, say) cannot be chunked: it stays contiguous.
+  // variable (no fixed points found, say) cannot be chunked, and a small one (a coordinate, say)
+  // is not worth compressing (setting deflate up costs more than writing it whole): they stay
+  // contiguous.
   chunk.clear();
-  if (std::find(shape.begin(), shape.end(), hsize_t{0}) == shape.end()) {
+  const std::size_t bytes = std::accumulate(shape.begin(), shape.end(), H5Tget_size(type),
+                                            [](std::size_t a, hsize_t b) { return a * b; });
+  if (bytes >= kSmallVariableBytes) {
     std::size_t row_bytes = H5Tget_size(type);
     for (std::size_t d = 1; d < shape.size(); ++d) row_bytes *= shape[d];
     chunk = shape;
@@ -406,6 +414,9 @@ Id Writer::variable(const std::string& name, const std::vector<std::string>& dim
                      data.data() + first * row),
             "write " + name);
     }
+  } else if (count > 0) {
+    // Small, and stored whole.
+    check(H5Dwrite(ds.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "write " + name);
   }
   describe(ds.get(), name, dims, long_name, units);
   return ds;
@@ -432,12 +443,16 @@ Id Writer::group(const std::string& name) {
 
 template <class T>
 Id Writer::streamed_variable(const std::string& name, const std::vector<std::string>& dims,
-                             const std::string& long_name, const std::string& units) {
+                             const std::string& long_name, const std::string& units,
+                             Compression compression) {
   const std::vector<hsize_t> shape = shape_of(dims);
   Id space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose);
   check(space.get(), "create the dataspace of " + name);
   Id dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "create dataset properties"), H5Pclose);
-  if (std::find(shape.begin(), shape.end(), hsize_t{0}) == shape.end()) {
+  if (compression == Compression::none) {
+    // Contiguous, its space never filled before its values are written.
+    check(H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER), "set the fill time of " + name);
+  } else if (std::find(shape.begin(), shape.end(), hsize_t{0}) == shape.end()) {
     // Whole trailing dimensions while they fit in kStreamChunk, then as many of the next as fit,
     // ones before: a chunk is a contiguous range of the values.
     constexpr hsize_t kStreamChunk = 256u << 10;
@@ -467,6 +482,13 @@ template <class T>
 void Writer::write_range(hid_t dataset, hsize_t first, std::span<const T> values) {
   if (values.empty()) return;
   const Id file_space(check(H5Dget_space(dataset), "get a dataspace"), H5Sclose);
+  if (first == 0 && hsize_t(H5Sget_simple_extent_npoints(file_space.get())) == values.size()) {
+    // The whole variable: no selection, which HDF5 copies chunk by chunk rather than value by
+    // value.
+    check(H5Dwrite(dataset, native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
+          "write " + path_);
+    return;
+  }
   select_range(file_space.get(), first, values.size());
   const hsize_t n = values.size();
   const Id memory_space(check(H5Screate_simple(1, &n, nullptr), "create a dataspace"), H5Sclose);
@@ -503,11 +525,11 @@ template Id Writer::variable<std::int32_t>(const std::string&, const std::vector
                                            std::span<const std::int32_t>, const std::string&,
                                            const std::string&);
 template Id Writer::streamed_variable<double>(const std::string&, const std::vector<std::string>&,
-                                              const std::string&, const std::string&);
+                                              const std::string&, const std::string&, Compression);
 template Id Writer::streamed_variable<std::int8_t>(const std::string&, const std::vector<std::string>&,
-                                                   const std::string&, const std::string&);
+                                                   const std::string&, const std::string&, Compression);
 template Id Writer::streamed_variable<std::int32_t>(const std::string&, const std::vector<std::string>&,
-                                                    const std::string&, const std::string&);
+                                                    const std::string&, const std::string&, Compression);
 template void Writer::write_range<double>(hid_t, hsize_t, std::span<const double>);
 template void Writer::write_range<std::int8_t>(hid_t, hsize_t, std::span<const std::int8_t>);
 template void Writer::write_range<std::int32_t>(hid_t, hsize_t, std::span<const std::int32_t>);

@@ -87,6 +87,10 @@ struct FileImageDeleter {
 /// a range at a time (streamed_variable, write_range).
 enum class Storage : std::int8_t { memory, disk };
 
+/// How a streamed variable is stored: contiguous, or in deflate-compressed chunks (ScanFileWriter
+/// says which).
+enum class Compression : std::int8_t { none, deflate };
+
 /// A file being written: dimensions first, then variables on them.
 class Writer {
  public:
@@ -96,10 +100,10 @@ class Writer {
 
   /// A variable on `dims` whose values come later, by write_range(): chunked so that each chunk
   /// is a contiguous range of its row-major values (the chunk cache then completes chunk after
-  /// chunk of values written in order), deflate-compressed.
+  /// chunk of values written in order), and compressed as asked.
   template <class T>
   Id streamed_variable(const std::string& name, const std::vector<std::string>& dims,
-                       const std::string& long_name, const std::string& units = "");
+                       const std::string& long_name, const std::string& units, Compression compression);
 
   /// Writes the row-major values [first, first + values.size()) of `dataset` (a
   /// streamed_variable).

@@ -1,5 +1,6 @@
 #include "scan_campaign.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -22,14 +23,18 @@ ScanResults chunk_results(const ScanSpec& spec, const Chunking& chunks, std::int
   return ScanResults(spec, chunks.begin(c), chunks.end(c) - chunks.begin(c));
 }
 
-/// Copies the results `part` (a chunk) into their slots of `all` (the whole grid).
-void copy_into(ScanResults& part, ScanResults& all) {
+/// Copies the configurations that `from` and `to` both hold (a chunk's and the whole grid's).
+void copy_configurations(const ScanResults& from, ScanResults& to) {
+  const std::int64_t first = std::max(from.first, to.first);
+  const std::int64_t count = std::min(from.first + from.size, to.first + to.size) - first;
+  if (count <= 0) return;
   for (const ResultField& f : kResultFields) {
-    const std::int64_t width = f.width(part.strides);
-    const std::size_t bytes = f.element_size() * static_cast<std::size_t>(width);
-    const auto* from = static_cast<const char*>(f.data(part));
-    char* to = static_cast<char*>(f.data(all)) + static_cast<std::size_t>(part.first - all.first) * bytes;
-    std::memcpy(to, from, static_cast<std::size_t>(part.size) * bytes);
+    const std::size_t bytes = f.element_size() * static_cast<std::size_t>(f.width(from.strides));
+    const auto* source = static_cast<const char*>(f.data(const_cast<ScanResults&>(from)));
+    auto* target = static_cast<char*>(f.data(to));
+    std::memcpy(target + static_cast<std::size_t>(first - to.first) * bytes,
+                source + static_cast<std::size_t>(first - from.first) * bytes,
+                static_cast<std::size_t>(count) * bytes);
   }
 }
 
@@ -66,12 +71,38 @@ int lead_scan(ScanTeam& team, ScanRun& run, ScanJournal& journal, const ScanCamp
       ScanResults r = chunk_results(spec, chunks, c);
       journal.read(c, r);
       check_recomputed(run, chunks, c, r);
-      copy_into(r, *all);
+      copy_configurations(r, *all);
     }
   }
-  const auto keep = [&](std::int64_t c, ScanResults& r) {
-    journal.append(c, r);
-    if (all) copy_into(r, *all);
+  // Where the results fit in memory they are held there, and the journal gets them once a second
+  // (as often as it syncs them to disk) and at an interruption: a scan of less than a second
+  // writes none, one interrupted loses none, one killed at most the last second's.
+  std::vector<std::int64_t> held; // chunks in `all` and not yet in the journal
+  std::int64_t held_configurations = 0;
+  auto journaled_at = std::chrono::steady_clock::now();
+  const auto journal_held = [&] {
+    for (const std::int64_t c : held) {
+      ScanResults r = chunk_results(spec, chunks, c);
+      copy_configurations(*all, r);
+      journal.append(c, r);
+    }
+    held.clear();
+    held_configurations = 0;
+    journaled_at = std::chrono::steady_clock::now();
+  };
+  // Chunk c is done, its results in `r` (a chunk's, or `all` itself).
+  const auto keep = [&](std::int64_t c, const ScanResults& r) {
+    if (!all) {
+      journal.append(c, r);
+      return;
+    }
+    if (&r != &*all) copy_configurations(r, *all);
+    held.push_back(c);
+    held_configurations += chunks.end(c) - chunks.begin(c);
+    if (std::chrono::steady_clock::now() - journaled_at >= std::chrono::seconds(1)) journal_held();
+  };
+  const auto is_done = [&](std::int64_t c) {
+    return journal.done(c) || std::find(held.begin(), held.end(), c) != held.end();
   };
   Progress progress("scan_grid", chunks.size, !campaign.quiet);
   std::int64_t cursor = 0;
@@ -86,8 +117,7 @@ int lead_scan(ScanTeam& team, ScanRun& run, ScanJournal& journal, const ScanCamp
     return c;
   };
   const auto received = [&](std::int64_t c, const char* bytes, std::size_t size) {
-    if (c < 0 || c >= chunks.count() || journal.done(c))
-      throw Error("internal: a worker sent an unknown chunk");
+    if (c < 0 || c >= chunks.count() || is_done(c)) throw Error("internal: a worker sent an unknown chunk");
     ScanResults r = chunk_results(spec, chunks, c);
     if (!set_from_result_bytes(r, bytes, size)) throw Error("internal: a worker's results are damaged");
     keep(c, r);
@@ -107,10 +137,12 @@ int lead_scan(ScanTeam& team, ScanRun& run, ScanJournal& journal, const ScanCamp
       failure = e;
       return false;
     }
-    return progress(journal.configurations_done() + done_here);
+    return progress(journal.configurations_done() + held_configurations + done_here);
   };
   for (std::int64_t c = next(); c >= 0 && complete; c = next()) {
-    ScanResults r = chunk_results(spec, chunks, c);
+    // Into the whole grid's results where they are in memory, else into the chunk's own.
+    std::optional<ScanResults> own;
+    ScanResults& r = all ? *all : own.emplace(chunk_results(spec, chunks, c));
     complete = run_scan(run.integrator, spec, chunks.begin(c), chunks.end(c), r, {run.threads, poll});
     done_here = 0;
     if (failure) throw *failure;
@@ -118,11 +150,12 @@ int lead_scan(ScanTeam& team, ScanRun& run, ScanJournal& journal, const ScanCamp
   }
   // The workers' last chunks.
   while (complete && (team.serve(hand_out, received) > 0 || outstanding > 0)) {
-    complete = progress(journal.configurations_done());
+    complete = progress(journal.configurations_done() + held_configurations);
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   progress.finish();
   run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!complete || interrupted()) journal_held();
   journal.sync();
   const std::string partial = campaign.output + ".partial";
   if (!complete || interrupted()) {
@@ -134,10 +167,11 @@ int lead_scan(ScanTeam& team, ScanRun& run, ScanJournal& journal, const ScanCamp
   }
   // Every chunk is in: the file, from memory or assembled from the journal in index order.
   summary = summarize(spec, ScanResults(spec, 0, 0));
-  {
+  try {
     PendingOutput pending(campaign.output, campaign.overwrite);
     {
-      ScanFileWriter file(pending.temporary(), run, provenance);
+      // A file of results that fit in memory is small enough to leave uncompressed.
+      ScanFileWriter file(pending.temporary(), run, provenance, !all.has_value());
       if (all) {
         file.write(*all);
         add_to_summary(summary, *all);
@@ -155,6 +189,12 @@ int lead_scan(ScanTeam& team, ScanRun& run, ScanJournal& journal, const ScanCamp
     }
     if (interrupted()) throw Interrupted();
     pending.commit();
+  } catch (...) {
+    // Interrupted, or the disk full: the journal gets what memory holds, and --resume writes the
+    // file from it.
+    journal_held();
+    journal.sync();
+    throw;
   }
   std::remove(partial.c_str());
   return 0;

@@ -5,10 +5,14 @@
 /// from that journal with `resume`, and the file written once every chunk is in. Rank 0 owns the
 /// journal and the file, computes chunks itself and hands the other ranks theirs.
 ///
-/// A scan whose results fit in its memory budget (kInMemoryResultBytes) also keeps them in memory and writes
-/// the file from there: its journal is written (a scan stopped in any way still resumes from it) but read
-/// back only for the chunks an earlier run left in it. A larger scan streams: the file is
-/// assembled from the journal chunk by chunk, in memory independent of the grid's size.
+/// A scan whose results fit in its memory budget (kInMemoryResultBytes unless asked) keeps them
+/// in memory and writes the file from there, uncompressed (a few hundred MiB at most); it gives
+/// its journal the chunks done once a second, as often as the journal syncs them to disk, and at
+/// an interruption: a scan of less than a second writes none, one interrupted (SIGINT, SIGTERM)
+/// or failing loses none, one killed (SIGKILL) at most the last second's. The journal is read
+/// back only for the chunks an earlier run left in it. A larger scan streams: each chunk goes to
+/// the journal as it completes, and the file, compressed, is assembled from the journal chunk by
+/// chunk, in memory independent of the grid's size.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -25,6 +29,8 @@ class ScanTeam;
 
 /// The largest results a scan keeps in memory [bytes].
 inline constexpr std::int64_t kInMemoryResultBytes = std::int64_t{256} << 20;
+/// The largest memory budget scan_grid takes [MiB]: 1 PiB, whose bytes an int64 still counts.
+inline constexpr std::int64_t kMaxMemoryMiB = std::int64_t{1} << 30;
 
 /// A scan_grid run as its command line asks for it, validated (but for the paths, which rank 0
 /// checks).

@@ -221,7 +221,8 @@ struct ScanFileWriter::Streams {
   std::vector<h5::Id> variables; ///< in kResultFields' order
 };
 
-ScanFileWriter::ScanFileWriter(const std::string& path, const ScanRun& run, const Provenance& provenance)
+ScanFileWriter::ScanFileWriter(const std::string& path, const ScanRun& run, const Provenance& provenance,
+                               bool compressed)
     : strides_(run.spec.strides) {
   streams_ = std::make_unique<Streams>(Streams{h5::Writer(path, h5::Storage::disk), {}});
   write_into(streams_->file, scan_layout(run, provenance));
@@ -229,16 +230,17 @@ ScanFileWriter::ScanFileWriter(const std::string& path, const ScanRun& run, cons
     std::vector<Attribute> attributes;
     add_field_attributes(f, attributes);
     const std::vector<std::string> dims = field_dims(f, run.spec.grid);
+    const h5::Compression compression = compressed ? h5::Compression::deflate : h5::Compression::none;
     h5::Id v;
     switch (f.type) {
     case FieldType::float64:
-      v = streams_->file.streamed_variable<double>(f.name, dims, f.long_name, f.units);
+      v = streams_->file.streamed_variable<double>(f.name, dims, f.long_name, f.units, compression);
       break;
     case FieldType::int8:
-      v = streams_->file.streamed_variable<std::int8_t>(f.name, dims, f.long_name, f.units);
+      v = streams_->file.streamed_variable<std::int8_t>(f.name, dims, f.long_name, f.units, compression);
       break;
     case FieldType::int32:
-      v = streams_->file.streamed_variable<std::int32_t>(f.name, dims, f.long_name, f.units);
+      v = streams_->file.streamed_variable<std::int32_t>(f.name, dims, f.long_name, f.units, compression);
       break;
     }
     write_attributes(v.get(), attributes);

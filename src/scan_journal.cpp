@@ -344,6 +344,7 @@ void ScanJournal::scan_records(std::uint64_t at) {
 void ScanJournal::append(std::int64_t chunk, const ScanResults& r) {
   const std::uint64_t index = std::uint64_t(chunk);
   std::string record(kRecordTag, 8);
+  record.reserve(24 + record_bytes(spec_.strides) * std::size_t(r.size) + 8);
   put(record, index);
   const std::size_t bytes = record_bytes(spec_.strides) * std::size_t(r.size);
   put(record, bytes);

@@ -267,6 +267,14 @@ constexpr std::string_view parameter_name(Parameter p) { return info(p).name; }
 /// Units in the files' (UDUNITS) spelling.
 constexpr std::string_view parameter_units(Parameter p) { return info(p).units; }
 
+/// The parameter (of any kind) called `name`, if there is one.
+constexpr std::optional<Parameter> find_parameter(std::string_view name) {
+  for (const ParameterInfo& r : kRegistry) {
+    if (r.name == name) return r.parameter;
+  }
+  return std::nullopt;
+}
+
 /// The map parameter called `name`, if there is one.
 constexpr std::optional<Parameter> parse_parameter(std::string_view name) {
   for (Parameter p : kParameters) {

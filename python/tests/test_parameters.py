@@ -65,6 +65,21 @@ def test_the_scan_file_writes_each_axis_with_its_units(tmp_path, name):
     assert ds.sizes[name] == 2
 
 
+def test_every_file_writes_its_parameters_attributes_with_their_units(tmp_path):
+    point = ["--energy", 839, "--alpha", 1.15]
+    files = {"scan_grid": (SCAN_GRID, *TINY), "find_fixed_points": (FIND_FIXED_POINTS, *point),
+             "walk": (WALK, *point, "--y0", 0.97, "--steps", 2), "gait_atlas": (GAIT_ATLAS, *point, "-q")}
+    for app, (executable, *args) in files.items():
+        path = tmp_path / f"{app}.h5"
+        run_app(executable, *args, "-o", path)
+        attrs = open_file(path).attrs
+        described = [n for n, r in slipwalk.PARAMETERS.items() if n in attrs and r["units"]]
+        # The model's parameters are in every file; the start's and the settings' where they apply.
+        assert {n for n, r in slipwalk.PARAMETERS.items() if r["kind"] == "model"} <= set(described), app
+        for name in described:
+            assert attrs[f"{name}_units"] == slipwalk.PARAMETERS[name]["units"], f"{app}: {name}"
+
+
 def test_one_model_table_is_read_alike_by_every_app(tmp_path):
     model = {"mass": 75.0, "leg_length": 0.98, "stiffness": 15000.0, "gravity": 9.7}
     config = tmp_path / "model.toml"

@@ -30,9 +30,11 @@ namespace {
 
 const std::string kScanGrid = SLIPWALK_SCAN_GRID;
 
-/// 19200 configurations of the seed's ranges, some 1 to 2 s on one thread: in 48 chunks.
-const std::vector<std::string> kKillable{"--energy-count", "24", "--alpha-count", "32",  "--y0-count", "25",
-                                         "--threads",      "1",  "--chunk-size",  "400", "-q"};
+/// 19200 configurations of the seed's ranges, 0.2 to 2 s on one thread: in 48 chunks, streamed
+/// (no results held in memory), so that each chunk is in the journal as soon as it is done.
+const std::vector<std::string> kKillable{
+    "--energy-count", "24",  "--alpha-count", "32", "--y0-count", "25", "--threads", "1",
+    "--chunk-size",   "400", "--memory",      "0",  "-q"};
 /// The bytes of a chunk's record in the journal (kResultFields of 2 strides: 112 a configuration).
 constexpr std::uintmax_t kRecord = 400 * 112 + 32;
 
@@ -71,6 +73,27 @@ int stop_when(const std::vector<std::string>& args, const fs::path& journal, int
     }
     std::this_thread::sleep_for(std::chrono::microseconds(500));
   }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+/// scan_grid run with `args` in the background and sent `signal` after `delay`; returns its exit
+/// code (128 + the signal if it ended by it).
+int stop_after(const std::vector<std::string>& args, std::chrono::milliseconds delay, int signal) {
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    std::vector<char*> argv{const_cast<char*>(kScanGrid.c_str())};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, STDERR_FILENO);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  std::this_thread::sleep_for(delay);
+  kill(pid, signal);
+  int status = 0;
+  waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
@@ -147,6 +170,37 @@ TEST_CASE("SIGTERM leaves a partial scan that --resume finishes, and readers ref
   check_same_results(f.results, direct);
 }
 
+TEST_CASE("A scan held in memory gives its journal every chunk done when stopped, and --resume ends it",
+          "[app][scan_grid][resume][signal]") {
+  const ScratchDir dir;
+  const std::string out = (dir / "scan.h5").string();
+  const fs::path journal = out + ".partial";
+  // 57600 configurations in 144 chunks, held in memory (the default budget): the journal gets
+  // them once a second, or when the scan is stopped, here a third of the way through a whole run
+  // (about 0.2 s on a laptop).
+  // clang-format off
+  std::vector<std::string> args{"--energy-count", "72", "--alpha-count", "32", "--y0-count", "25",
+                                "--threads", "1", "--chunk-size", "400", "-q", "-o"};
+  // clang-format on
+  const auto start = std::chrono::steady_clock::now();
+  REQUIRE(run(kScanGrid + joined(args) + " " + (dir / "whole.h5").string()).exit_code == 0);
+  const auto whole = std::chrono::steady_clock::now() - start;
+  args.push_back(out);
+  CHECK(stop_after(args, std::chrono::duration_cast<std::chrono::milliseconds>(whole / 3), SIGTERM) == 130);
+  CHECK(!fs::exists(out));
+  REQUIRE(is_scan_journal(journal.string()));
+  CHECK(size_of(journal) >= 4096 + 10 * kRecord);
+  args.push_back("--resume");
+  const Run resumed = run(kScanGrid + joined(args));
+  INFO(resumed.err);
+  REQUIRE(resumed.exit_code == 0);
+  CHECK(!fs::exists(journal));
+  const ScanFile f = read_scan_file(out);
+  ScanResults direct(f.run.spec);
+  run_scan(f.run.spec, 0, direct.size, direct);
+  check_same_results(f.results, direct);
+}
+
 TEST_CASE("Any parameter is an axis: a 4-axis grid reads back in xarray with its coordinates",
           "[app][scan_grid][axes]") {
   const ScratchDir dir;
@@ -194,6 +248,7 @@ TEST_CASE("scan_grid refuses bad axes and resumes of another scan in one line, t
           "more than 1125899906842624 configurations");
   refused(" --vy0 0.1 --vy0-count 3", "--vy0 fixes what --vy0-count makes an axis");
   refused(" --chunk-size 0", "chunk size must be between");
+  refused(" --memory -1", "--memory must be between 0 and 1073741824 MiB, got -1");
   CHECK(fs::is_empty(dir.path()));
 
   // A journal of this very grid but another version, another grid, another configuration.

@@ -72,6 +72,11 @@ struct Dataset {
   std::size_t dimension_size(std::string_view name) const;
 };
 
+/// The attributes of a root or a group as the files and Python give them: each number that the
+/// registry names followed by its units (`stiffness_units = "N m-1"`), as an attribute has no
+/// attributes of its own.
+std::vector<Attribute> with_units(const std::vector<Attribute>& attributes);
+
 /// first, first + 1, ..., first + count - 1: the values of an index dimension.
 std::vector<std::int32_t> index_values(std::size_t count, int first = 0);
 

@@ -77,8 +77,10 @@ void write_scan_file(const std::string& path, const ScanRun& run, const ScanResu
 /// incomplete: the caller removes it).
 class ScanFileWriter {
  public:
-  /// Creates `path` (a temporary name: see PendingOutput) with scan_layout(run, provenance).
-  ScanFileWriter(const std::string& path, const ScanRun& run, const Provenance& provenance);
+  /// Creates `path` (a temporary name: see PendingOutput) with scan_layout(run, provenance), its
+  /// results deflate-compressed or not: compressing costs about 15 % of a scan's CPU time and
+  /// saves space mostly where runs failed, worth it for a file too large for memory.
+  ScanFileWriter(const std::string& path, const ScanRun& run, const Provenance& provenance, bool compressed);
   ~ScanFileWriter();
   ScanFileWriter(const ScanFileWriter&) = delete;
   ScanFileWriter& operator=(const ScanFileWriter&) = delete;
