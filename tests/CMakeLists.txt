@@ -31,7 +31,7 @@ slipwalk_test(unit_tests SOURCES unit/grid.cpp unit/model.cpp unit/guards.cpp un
                            unit/config.cpp unit/trajectory.cpp unit/scan_compare.cpp unit/files.cpp
                            unit/input_files.cpp unit/parameters.cpp unit/json.cpp unit/walker_category.cpp LIBRARIES slipwalk_h5)
 slipwalk_test(numeric_tests SOURCES numeric/rk4_order.cpp numeric/event_location.cpp numeric/energy.cpp
-                             numeric/stride_map.cpp numeric/continuity.cpp numeric/variational.cpp HEAVY)
+                             numeric/stride_map.cpp numeric/continuity.cpp numeric/variational.cpp numeric/flight.cpp HEAVY)
 
 # Continuation of gait families and their bifurcations (the gait atlas).
 slipwalk_test(continuation_tests SOURCES numeric/continuation.cpp HEAVY)

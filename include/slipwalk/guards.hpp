@@ -1,9 +1,10 @@
 #pragma once
 /// \file
 /// The walker's hybrid state and the one table of its guards: every transition and failure of
-/// the phase machine, with its function of the state, the phases it is active in, how it fires
-/// and what it leads to. The single walker, the lockstep lanes and the CVODE walker all read
-/// this table; its evaluation is templated on the number type (double, or a pack of lanes).
+/// the phase machine, with its function of the state, the phases and rule sets it is active in,
+/// how it fires and what it leads to. The single walker, the lockstep lanes and the CVODE walker
+/// all read this table; its evaluation is templated on the number type (double, or a pack of
+/// lanes).
 ///
 /// Each guard is a function of the state, positive before its event:
 ///
@@ -14,23 +15,43 @@
 ///   takeoff                l0 - l_trail        double support      take-off: single before VLO
 ///   backward               vx                  every phase         status backward
 ///   fell                   y                   every phase         status fell
-///   jumped                 l0 - y              every phase         status jumped
+///   jumped                 l0 - y              stance phases,      status jumped
+///                                              not flight rules
 ///   vlo_in_double_support  x_lead - x          double support      status vlo_in_double_support
-///   flight                 l0 - l_lead         every phase,        status flight
+///   flight                 l0 - l_lead         stance phases,      status flight
 ///                                              physical rules only
+///   liftoff                l0 - l_lead         single support,     take-off into flight: flight
+///                                              flight rules only     before apex
+///   lead_unloads           l0 - l_lead         double support,     status flight
+///                                              flight rules only
+///   apex                   vy                  flight before apex  apex: flight after apex
+///   landing                y - l0 sin(alpha)   flight after apex   touchdown: single before VLO,
+///                                                                    the new toe at x + l0 cos(alpha)
 ///
-/// Within a phase, a failure fires where its guard is negative at a step's end; a transition
-/// fires where its guard is not positive at a step's end after having been positive at an
-/// earlier point of the phase (it is "armed"): the trigger is half-open, so a guard that is
-/// zero right after its own reset does not fire again. The step's first zero is then located
-/// (walker.hpp).
+/// The `flight` rules are the physical rules with a flight phase: where the single stance leg
+/// unloads (`liftoff`) the mass takes off; where the leading leg unloads in double support
+/// (`lead_unloads`) the run still ends with status flight, as it has no flight to take. A mass
+/// above l0 is no failure under them (`jumped` is not active): it flies, and a start above l0
+/// takes off at once (a start at an apex). Flight is ballistic and never stepped: the phase
+/// machine solves for its next event exactly (phase_machine.hpp), the apex at t = vy / g, the
+/// landing where y falls through l0 sin(alpha) (or, where the apex is below that, `fell` where it
+/// reaches the ground).
+///
+/// Within a stance phase, a failure fires where its guard is negative at a step's end; a
+/// transition fires where its guard is not positive at a step's end after having been positive
+/// at an earlier point of the phase (it is "armed"): the trigger is half-open, so a guard that
+/// is zero right after its own reset does not fire again. The step's first zero is then located
+/// (walker.hpp). `liftoff` is judged by its sign like a failure, with a reset (it is not its
+/// phase's transition): the stance leg loaded again after a touchdown is shorter than l0.
 ///
 /// Where a phase begins (the start, and after each reset) each active guard is judged at once:
-///   - a failure guard that is negative ends the run;
+///   - a failure guard (or liftoff) that is negative ends the run (takes off);
 ///   - a transition guard that is positive is armed; one that is negative waits to be armed,
 ///     except the take-off, a level (a trailing leg already unloaded at touchdown leaves at
-///     once; only the seed rules' flights produce one), and the seed rules' touchdown, their
-///     level test y <= l0 sin(alpha), which fires at once where the VLO is not above it;
+///     once; only the seed rules' flights produce one), the apex, a level too (a take-off into
+///     flight with the mass already falling passes its apex at once: the apex event is then at
+///     the take-off, where vy < 0), and the seed rules' touchdown, their level test
+///     y <= l0 sin(alpha), which fires at once where the VLO is not above it;
 ///   - a guard that is exactly zero behaves as the limit from the side the state is moving to:
 ///     its sign is that of its first non-zero time derivative (dg/dt, else d2g/dt2). Moving
 ///     down, a transition fires at once and a failure ends the run; moving up, a transition is
@@ -38,8 +59,8 @@
 ///     sinking (or accelerating downward) touches down at t = 0 with the new leg at rest
 ///     length, and one with the mass rising waits until it falls through the level: the same
 ///     as a start 1e-9 m above it. A guard whose reset leaves it at zero by construction (the
-///     new leading leg at touchdown is exactly l0 long, so `flight`) is judged the same way,
-///     as zero, whatever rounding made of its value.
+///     new leading leg at touchdown is exactly l0 long, so `flight`, `lead_unloads` and
+///     `liftoff`) is judged the same way, as zero, whatever rounding made of its value.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -63,10 +84,19 @@ enum class Guard : std::int8_t {
   fell,
   jumped,
   vlo_in_double_support,
-  flight
+  flight,
+  liftoff,
+  lead_unloads,
+  apex,
+  landing
 };
 
-inline constexpr int kGuardCount = 8;
+inline constexpr int kGuardCount = 12;
+
+/// A set of guards, one bit a Guard.
+using GuardSet = std::uint16_t;
+
+constexpr GuardSet guard_bit(Guard g) { return static_cast<GuardSet>(1u << static_cast<unsigned>(g)); }
 
 /// How a transition guard that is not positive where its phase begins behaves (file comment).
 enum class Entry : std::int8_t {
@@ -79,44 +109,72 @@ enum class Entry : std::int8_t {
 struct GuardRule {
   Guard guard;
   std::string_view name;
-  bool transition;                     ///< a transition (armed, then <= 0) or a failure (< 0)
+  bool transition;                     ///< its phase's transition (armed, then <= 0), or judged by sign (< 0)
   std::array<bool, kPhases.size()> in; ///< active in each Phase
-  bool physical_only;                  ///< active under the physical rules only
-  Entry entry;                         ///< transitions: where the phase begins not positive
-  EventKind event;                     ///< transitions: the event; failures: end
-  Phase next;                          ///< transitions: the phase after the reset
-  Status status;                       ///< failures: the status the run ends with
-  std::optional<Guard> leaves_zero;    ///< transitions: a guard the reset sets to zero exactly
+  std::array<bool, kRuleSets.size()> under; ///< active under each rule set
+  Entry entry;                              ///< transitions: where the phase begins not positive
+  EventKind event;                          ///< the event of a reset; end for a failure
+  Phase next;                               ///< resets: the phase after the reset
+  Status status;                            ///< failures: the status the run ends with; else running
+  GuardSet leaves_zero;                     ///< resets: the guards the reset sets to zero exactly
 };
 
 // One row a guard (two lines), its columns aligned: clang-format would put a field a line.
+// Active in: single before VLO, single after VLO, double support, flight before apex, after.
+// Under: physical, seed, flight rules.
 // clang-format off
 inline constexpr std::array<GuardRule, kGuardCount> kGuardRules{{
-  // guard                         name                     transition  active in (before VLO, after, double)  physical only
-  //                               entry               event                 next                      status                        leaves zero
-  {Guard::vlo,                   "vlo",                   true,  {true,  false, false}, false,
-                                 Entry::wait,        EventKind::vlo,       Phase::single_after_vlo,  Status::running,              std::nullopt},
-  {Guard::touchdown,             "touchdown",             true,  {false, true,  false}, false,
-                                 Entry::seed_level,  EventKind::touchdown, Phase::double_support,    Status::running,              Guard::flight},
-  {Guard::takeoff,               "takeoff",               true,  {false, false, true},  false,
-                                 Entry::level,       EventKind::takeoff,   Phase::single_before_vlo, Status::running,              std::nullopt},
-  {Guard::backward,              "backward",              false, {true,  true,  true},  false,
-                                 Entry::wait,        EventKind::end,       Phase::single_after_vlo,  Status::backward,             std::nullopt},
-  {Guard::fell,                  "fell",                  false, {true,  true,  true},  false,
-                                 Entry::wait,        EventKind::end,       Phase::single_after_vlo,  Status::fell,                 std::nullopt},
-  {Guard::jumped,                "jumped",                false, {true,  true,  true},  false,
-                                 Entry::wait,        EventKind::end,       Phase::single_after_vlo,  Status::jumped,               std::nullopt},
-  {Guard::vlo_in_double_support, "vlo_in_double_support", false, {false, false, true},  false,
-                                 Entry::wait,        EventKind::end,       Phase::single_after_vlo,  Status::vlo_in_double_support, std::nullopt},
-  {Guard::flight,                "flight",                false, {true,  true,  true},  true,
-                                 Entry::wait,        EventKind::end,       Phase::single_after_vlo,  Status::flight,               std::nullopt},
+  // guard                         name                     transition  active in                          under
+  //                               entry               event                 next                        status                        leaves zero
+  {Guard::vlo,                   "vlo",                   true,  {true,  false, false, false, false}, {true,  true,  true},
+                                 Entry::wait,        EventKind::vlo,       Phase::single_after_vlo,    Status::running,              0},
+  {Guard::touchdown,             "touchdown",             true,  {false, true,  false, false, false}, {true,  true,  true},
+                                 Entry::seed_level,  EventKind::touchdown, Phase::double_support,      Status::running,              guard_bit(Guard::flight) | guard_bit(Guard::lead_unloads)},
+  {Guard::takeoff,               "takeoff",               true,  {false, false, true,  false, false}, {true,  true,  true},
+                                 Entry::level,       EventKind::takeoff,   Phase::single_before_vlo,   Status::running,              0},
+  {Guard::backward,              "backward",              false, {true,  true,  true,  true,  true},  {true,  true,  true},
+                                 Entry::wait,        EventKind::end,       Phase::single_after_vlo,    Status::backward,             0},
+  {Guard::fell,                  "fell",                  false, {true,  true,  true,  true,  true},  {true,  true,  true},
+                                 Entry::wait,        EventKind::end,       Phase::single_after_vlo,    Status::fell,                 0},
+  {Guard::jumped,                "jumped",                false, {true,  true,  true,  false, false}, {true,  true,  false},
+                                 Entry::wait,        EventKind::end,       Phase::single_after_vlo,    Status::jumped,               0},
+  {Guard::vlo_in_double_support, "vlo_in_double_support", false, {false, false, true,  false, false}, {true,  true,  true},
+                                 Entry::wait,        EventKind::end,       Phase::single_after_vlo,    Status::vlo_in_double_support, 0},
+  {Guard::flight,                "flight",                false, {true,  true,  true,  false, false}, {true,  false, false},
+                                 Entry::wait,        EventKind::end,       Phase::single_after_vlo,    Status::flight,               0},
+  {Guard::liftoff,               "liftoff",               false, {true,  true,  false, false, false}, {false, false, true},
+                                 Entry::wait,        EventKind::takeoff,   Phase::flight_before_apex,  Status::running,              0},
+  {Guard::lead_unloads,          "lead_unloads",          false, {false, false, true,  false, false}, {false, false, true},
+                                 Entry::wait,        EventKind::end,       Phase::single_after_vlo,    Status::flight,               0},
+  {Guard::apex,                  "apex",                  true,  {false, false, false, true,  false}, {false, false, true},
+                                 Entry::level,       EventKind::apex,      Phase::flight_after_apex,   Status::running,              guard_bit(Guard::apex)},
+  {Guard::landing,               "landing",               true,  {false, false, false, false, true},  {false, false, true},
+                                 Entry::wait,        EventKind::touchdown, Phase::single_before_vlo,   Status::running,              guard_bit(Guard::liftoff)},
 }};
 // clang-format on
 
 constexpr const GuardRule& rule_of(Guard g) { return kGuardRules[static_cast<std::size_t>(g)]; }
 
+constexpr bool active_under(const GuardRule& r, Rules rules) {
+  return r.under[static_cast<std::size_t>(rules)];
+}
+
 constexpr bool active(const GuardRule& r, Phase p, Rules rules) {
-  return r.in[static_cast<std::size_t>(p)] && (!r.physical_only || rules == Rules::physical);
+  return r.in[static_cast<std::size_t>(p)] && active_under(r, rules);
+}
+
+/// Whether r is active under some rule set in some stance phase: the guards a step's end checks.
+constexpr bool stepped(const GuardRule& r) {
+  bool any = false;
+  for (std::size_t p = 0; p < kStancePhases; ++p) any = any || r.in[p];
+  return any;
+}
+
+/// Whether r is active under every rule set.
+constexpr bool under_every_rule_set(const GuardRule& r) {
+  bool all = true;
+  for (bool u : r.under) all = all && u;
+  return all;
 }
 
 /// The part of a walker's hybrid state that changes only at events and that the flow between
@@ -157,7 +215,8 @@ SLIPWALK_INLINE void for_each_guard(F&& f) {
   (std::make_index_sequence<kGuardCount>{});
 }
 
-/// Where the guard of table entry I is active, by phase (the rule set is the caller's to check).
+/// Where the guard of table entry I is active, by stance phase (the rule set is the caller's to
+/// check; flight is never stepped).
 template <std::size_t I, class T, class M>
 SLIPWALK_INLINE M active_in(const Mode<T, M>& mode) {
   constexpr const GuardRule& r = kGuardRules[I];
@@ -181,7 +240,11 @@ SLIPWALK_INLINE T guard_value(Guard g, const State<T>& s, const Evaluation<T>& e
   case Guard::backward: return s.vx;
   case Guard::fell: return s.y;
   case Guard::jumped: return mode.model.rest_length - s.y;
-  case Guard::flight: return mode.model.rest_length - e.lead_length;
+  case Guard::flight:
+  case Guard::liftoff:
+  case Guard::lead_unloads: return mode.model.rest_length - e.lead_length;
+  case Guard::apex: return s.vy;
+  case Guard::landing: return s.y - mode.touchdown_height;
   }
   return T(1.0);
 }
@@ -191,7 +254,9 @@ SLIPWALK_INLINE T guard_value(Guard g, const State<T>& s, const Evaluation<T>& e
 inline double guard_value(Guard g, const State<>& s, const Mode<>& mode) {
   Evaluation<> e{};
   if (g == Guard::takeoff) e.trail_length = leg_length(s, mode.contacts.trail_toe);
-  if (g == Guard::flight) e.lead_length = leg_length(s, mode.contacts.lead_toe);
+  if (g == Guard::flight || g == Guard::liftoff || g == Guard::lead_unloads) {
+    e.lead_length = leg_length(s, mode.contacts.lead_toe);
+  }
   return guard_value(g, s, e, mode);
 }
 
@@ -216,11 +281,15 @@ inline GuardRates guard_rates(Guard g, const State<>& s, const Evaluation<>& e, 
   case Guard::vlo:
   case Guard::vlo_in_double_support: return {-s.vx, -f.vx};
   case Guard::touchdown:
+  case Guard::landing:
   case Guard::fell: return {s.vy, f.vy};
   case Guard::takeoff: return leg(mode.contacts.trail_toe, e.trail_length);
   case Guard::backward: return {f.vx, 0.0};
   case Guard::jumped: return {-s.vy, -f.vy};
-  case Guard::flight: return leg(mode.contacts.lead_toe, e.lead_length);
+  case Guard::flight:
+  case Guard::liftoff:
+  case Guard::lead_unloads: return leg(mode.contacts.lead_toe, e.lead_length);
+  case Guard::apex: return {f.vy, 0.0}; // in flight, where the apex is active, ay = -g is constant
   }
   return {0.0, 0.0};
 }
@@ -235,7 +304,7 @@ struct GuardGradient {
   double touchdown_angle = 0.0; ///< d g / d alpha
 };
 
-/// Precondition for takeoff and flight: the leg's length e.*_length is positive.
+/// Precondition for the guards of a leg's length: the leg's length e.*_length is positive.
 inline GuardGradient guard_gradient(Guard g, const State<>& s, const Evaluation<>& e, const Mode<>& mode,
                                     double touchdown_angle) {
   GuardGradient d{{0.0, 0.0, 0.0, 0.0}};
@@ -252,6 +321,7 @@ inline GuardGradient guard_gradient(Guard g, const State<>& s, const Evaluation<
     d.lead_toe = 1.0;
     break;
   case Guard::touchdown:
+  case Guard::landing:
     d.state.y = 1.0;
     d.rest_length = -std::sin(touchdown_angle);
     d.touchdown_angle = -mode.model.rest_length * std::cos(touchdown_angle);
@@ -263,7 +333,10 @@ inline GuardGradient guard_gradient(Guard g, const State<>& s, const Evaluation<
     d.state.y = -1.0;
     d.rest_length = 1.0;
     break;
-  case Guard::flight: leg(mode.contacts.lead_toe, e.lead_length, d.lead_toe); break;
+  case Guard::flight:
+  case Guard::liftoff:
+  case Guard::lead_unloads: leg(mode.contacts.lead_toe, e.lead_length, d.lead_toe); break;
+  case Guard::apex: d.state.vy = 1.0; break;
   }
   return d;
 }
@@ -308,7 +381,8 @@ SLIPWALK_INLINE StepCheck<M> check_step_end(const Flow<T, M>& flow, const Mode<T
     constexpr std::size_t i = decltype(index)::value;
     constexpr const GuardRule& r = kGuardRules[i];
     M fired(false);
-    if (!r.physical_only || rules == Rules::physical) {
+    if constexpr (!stepped(r)) return;
+    if (under_every_rule_set(r) || active_under(r, rules)) {
       const M in = detail::active_in<i>(mode);
       const T value = guard_value(r.guard, end, e, mode);
       if constexpr (r.transition) {
@@ -324,7 +398,8 @@ SLIPWALK_INLINE StepCheck<M> check_step_end(const Flow<T, M>& flow, const Mode<T
   return c;
 }
 
-/// One transition guard is active in each phase: the phase's own (step_end_fires relies on it).
+/// One transition guard is active in each phase: the phase's own (step_end_fires and the phase
+/// machine's entry judgement rely on it).
 constexpr bool one_transition_a_phase() {
   for (std::size_t p = 0; p < kPhases.size(); ++p) {
     int transitions = 0;
@@ -353,7 +428,8 @@ SLIPWALK_INLINE StepFires<M> step_end_fires(const Flow<T, M>& flow, const Mode<T
   detail::for_each_guard([&](auto index) SLIPWALK_INLINE_LAMBDA {
     constexpr std::size_t i = decltype(index)::value;
     constexpr const GuardRule& r = kGuardRules[i];
-    if (r.physical_only && rules != Rules::physical) return;
+    if constexpr (!stepped(r)) return;
+    if (!under_every_rule_set(r) && !active_under(r, rules)) return;
     const T value = guard_value(r.guard, end, e, mode);
     if constexpr (r.transition) {
       transition = select(detail::active_in<i>(mode), value, transition);

@@ -14,7 +14,8 @@
 /// step has an event: the guards are then off the chain of dependent square roots and divisions
 /// that bounds a step, and the processor overlaps them with the next step. A lane whose step
 /// contains an event (or reaches the timeout) is handed back to its walker's own finish_step,
-/// which locates and applies it exactly as in a single run; the other lanes are unaffected.
+/// which locates and applies it exactly as in a single run; the other lanes are unaffected. A
+/// walker that takes off into flight flies it on its own before it is loaded again.
 /// The lanes hold each walker's Mode and Flow (guards.hpp), taken from the walker and given back
 /// through them; a walker with a tangent (variational.hpp) hands over its TangentFlow too, and
 /// the tangent steps in the lanes with the state. Every lane performs the IEEE operations of the
@@ -153,12 +154,19 @@ class Lockstep {
     detail::set_lane(steps_, lane, 0.0);
   }
 
+  /// A walker in flight flies on its own until it lands: flight is solved exactly, not stepped,
+  /// so a lane has nothing to do for it.
+  static void land(Job& job) {
+    while (job.walker.status() == Status::running && job.walker.in_flight()) job.walker.step(job.observer);
+  }
+
   template <class Source, class Sink>
   void refill(int lane, Source& source, Sink& sink) {
     detail::set_lane(active_, lane, false);
     while (source(jobs_[lane])) {
       Job& job = *jobs_[lane];
       job.walker.start(job.observer);
+      land(job);
       if (job.walker.status() == Status::running) return load(lane);
       sink(job);
     }
@@ -233,6 +241,7 @@ class Lockstep {
       const Evaluation<> lane_e{detail::lane(e.derivative, lane), detail::lane(e.lead_length, lane),
                                 detail::lane(e.trail_length, lane)};
       job.walker.finish_step(detail::lane(end, lane), lane_e, job.observer);
+      land(job);
       if (job.walker.status() == Status::running) {
         load(lane);
       } else {

@@ -11,10 +11,16 @@
 
 namespace slipwalk {
 
-/// Which rule set decides touchdown and single-support flight (see guards.hpp).
-enum class Rules : std::int8_t { physical, seed };
+/// Which rule set decides touchdown and single-support flight (see guards.hpp): `physical`
+/// ends a run where the stance leg unloads (status flight); `seed` reproduces the seed report's
+/// counts; `flight` is the physical rules with a flight phase instead: a single stance leg that
+/// unloads takes off, and the mass flies ballistically to the next touchdown.
+enum class Rules : std::int8_t { physical, seed, flight };
 
-inline constexpr EnumNames<Rules, 2> kRulesNames{{{{Rules::physical, "physical"}, {Rules::seed, "seed"}}}};
+inline constexpr EnumNames<Rules, 3> kRulesNames{
+    {{{Rules::physical, "physical"}, {Rules::seed, "seed"}, {Rules::flight, "flight"}}}};
+
+inline constexpr std::array<Rules, 3> kRuleSets = kRulesNames.values();
 
 constexpr std::string_view rules_name(Rules r) { return kRulesNames(r); }
 
@@ -58,34 +64,82 @@ inline constexpr std::array<Status, 10> kFileStatuses = [] {
 
 constexpr std::string_view status_name(Status s) { return kStatusNames(s); }
 
-enum class Phase : std::int8_t { single_before_vlo, single_after_vlo, double_support };
+/// The phases of a run. The first three are integrated (stance); the flight phases, of the
+/// `flight` rules only, are ballistic and solved exactly (phase_machine.hpp).
+enum class Phase : std::int8_t {
+  single_before_vlo,
+  single_after_vlo,
+  double_support,
+  flight_before_apex,
+  flight_after_apex
+};
 
 /// Every phase's name, in value order: the `flag_values` and `flag_meanings` of a trajectory
 /// file.
-inline constexpr EnumNames<Phase, 3> kPhaseNames{{{
+inline constexpr EnumNames<Phase, 5> kPhaseNames{{{
     {Phase::single_before_vlo, "single_before_vlo"},
     {Phase::single_after_vlo, "single_after_vlo"},
     {Phase::double_support, "double_support"},
+    {Phase::flight_before_apex, "flight_before_apex"},
+    {Phase::flight_after_apex, "flight_after_apex"},
 }}};
 
-inline constexpr std::array<Phase, 3> kPhases = kPhaseNames.values();
+inline constexpr std::array<Phase, 5> kPhases = kPhaseNames.values();
+
+/// The stance phases, which an integrator steps: the first kStancePhases of kPhases.
+inline constexpr std::size_t kStancePhases = 3;
+
+constexpr bool in_flight(Phase p) { return static_cast<std::size_t>(p) >= kStancePhases; }
 
 constexpr std::string_view phase_name(Phase p) { return kPhaseNames(p); }
 
-enum class EventKind : std::int8_t { start, vlo, touchdown, takeoff, end };
+/// A touchdown from flight is a touchdown and a take-off into flight a take-off; the apex is
+/// the top of a flight (vy = 0).
+enum class EventKind : std::int8_t { start, vlo, touchdown, takeoff, end, apex };
 
 /// Every event kind's name, in value order: the `flag_values` and `flag_meanings` of a
 /// trajectory file.
-inline constexpr EnumNames<EventKind, 5> kEventKindNames{{{
+inline constexpr EnumNames<EventKind, 6> kEventKindNames{{{
     {EventKind::start, "start"},
     {EventKind::vlo, "vlo"},
     {EventKind::touchdown, "touchdown"},
     {EventKind::takeoff, "takeoff"},
     {EventKind::end, "end"},
+    {EventKind::apex, "apex"},
 }}};
 
-inline constexpr std::array<EventKind, 5> kEventKinds = kEventKindNames.values();
+inline constexpr std::array<EventKind, 6> kEventKinds = kEventKindNames.values();
 
 constexpr std::string_view event_kind_name(EventKind k) { return kEventKindNames(k); }
+
+/// A stride's gait, named by its contact sequence (the phases it passed through): walking has
+/// double support and no flight, running flight and no double support, `mixed` both; `none`
+/// is no stride (a run that ended before its next VLO). A stride has single support always.
+enum class Gait : std::int8_t { none, walking, running, mixed };
+
+inline constexpr EnumNames<Gait, 4> kGaitNames{{{
+    {Gait::none, "none"},
+    {Gait::walking, "walking"},
+    {Gait::running, "running"},
+    {Gait::mixed, "mixed"},
+}}};
+
+constexpr std::string_view gait_name(Gait g) { return kGaitNames(g); }
+
+/// The phases a stride passed through, one bit a Phase: its contact sequence.
+using PhaseSet = std::uint8_t;
+
+constexpr PhaseSet phase_bit(Phase p) { return static_cast<PhaseSet>(1u << static_cast<unsigned>(p)); }
+
+/// The gait of a stride that passed through `phases` to its next VLO.
+constexpr Gait gait_of(PhaseSet phases) {
+  const bool double_support = (phases & phase_bit(Phase::double_support)) != 0;
+  const bool flight =
+      (phases & (phase_bit(Phase::flight_before_apex) | phase_bit(Phase::flight_after_apex))) != 0;
+  if (double_support && flight) return Gait::mixed;
+  if (flight) return Gait::running;
+  if (double_support) return Gait::walking;
+  return Gait::none;
+}
 
 } // namespace slipwalk

@@ -7,10 +7,13 @@
 /// (0, y) with vertical velocity vy and the horizontal speed the energy leaves (seed Eq. 7).
 /// The resets: at a VLO the stride is counted and its step length recorded; at a touchdown the
 /// stance toe becomes the trailing one and the new toe lands at x + l0 cos(alpha); at a
-/// take-off the trailing leg leaves. The state of the mass is continuous through every event;
-/// only the contacts change, so with events located a touchdown places a leg of exactly l0 and
-/// costs no energy. What a start or a reset exactly on a guard's zero does is said in guards.hpp:
-/// the limit from the side the state is moving to, so results are continuous in the start.
+/// take-off the trailing leg leaves. Under the flight rules a single stance leg that unloads
+/// takes off into flight, which is ballistic and solved exactly, not stepped (fly): its apex,
+/// then its landing on the new leg, as a touchdown from single support places it. The state of
+/// the mass is continuous through every event; only the contacts change, so with events
+/// located a touchdown places a leg of exactly l0 and costs no energy. What a start or a reset
+/// exactly on a guard's zero does is said in guards.hpp: the limit from the side the state is
+/// moving to, so results are continuous in the start.
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -127,6 +130,7 @@ class PhaseMachine {
 
   Status status() const { return status_; }
   Phase phase() const { return phase_; }
+  bool in_flight() const { return slipwalk::in_flight(phase_); }
   double time() const { return flow_.t; } ///< [s]
   const State<>& state() const { return flow_.s; }
   double lead_toe() const { return mode_.contacts.lead_toe; }   ///< stance toe in single support [m]
@@ -172,9 +176,15 @@ class PhaseMachine {
     return {lead, ground_reaction(settings_.model, flow_.s, trail_toe())};
   }
 
-  /// Derivative and leg lengths at `s` with the current contacts.
+  /// Derivative and leg lengths at `s` with the current contacts of a stance phase (the
+  /// integrated ones; in flight the lengths are right, the derivative is flight_evaluation's).
   SLIPWALK_INLINE Evaluation<> evaluate(const State<>& s) const {
     return slipwalk::evaluate(s, mode_.contacts, mode_.model, clipping_);
+  }
+
+  /// Derivative and leg lengths at `s` in flight: no leg in contact, the mass ballistic.
+  Evaluation<> flight_evaluation(const State<>& s) const {
+    return {{s.vx, s.vy, 0.0, -mode_.model.gravity}, leg_length(s, mode_.contacts.lead_toe), 0.0};
   }
 
   /// The value of `g` at `s` with leg lengths `e`; positive before its event.
@@ -213,7 +223,7 @@ class PhaseMachine {
     if (status_ == Status::running) e = switch_phase(Phase::single_after_vlo);
     emit(observer, EventKind::start, lead_toe(), 0.0, 0);
     if (status_ == Status::running) {
-      check_entry(observer, e, std::nullopt);
+      check_entry(observer, e, 0);
     } else {
       emit(observer, EventKind::end, lead_toe(), 0.0, 0);
     }
@@ -225,13 +235,13 @@ class PhaseMachine {
     emit(observer, EventKind::end, lead_toe(), 0.0, 0);
   }
 
-  /// The event of guard g at the current state: a failure ends the run; a transition's reset
-  /// is applied, observers see the event once the new phase is set up, then the goal and the
-  /// new phase's entry judgements follow.
+  /// The event of guard g at the current state: a failure ends the run; a reset is applied,
+  /// observers see the event once the new phase is set up, then the goal and the new phase's
+  /// entry judgements follow.
   template <class Observer>
   void apply(Guard g, Observer& observer) {
     const GuardRule& r = rule_of(g);
-    if (!r.transition) return finish(r.status, observer);
+    if (r.event == EventKind::end) return finish(r.status, observer);
     Contacts<>& c = mode_.contacts;
     Evaluation<> e;
     switch (r.event) {
@@ -255,10 +265,15 @@ class PhaseMachine {
       emit(observer, EventKind::touchdown, c.lead_toe, 0.0, steps_);
       if (steps_ == settings_.goal.steps) return finish(Status::ok, observer);
       break;
-    default: // take-off
+    case EventKind::apex:
       e = switch_phase(r.next);
       integrator_reset(r);
-      emit(observer, EventKind::takeoff, c.trail_toe, 0.0, 0);
+      emit(observer, EventKind::apex, c.lead_toe, 0.0, 0);
+      break;
+    default: // take-off: of the trailing leg from double support, or of the stance leg into flight
+      e = switch_phase(r.next);
+      integrator_reset(r);
+      emit(observer, EventKind::takeoff, in_flight() ? c.lead_toe : c.trail_toe, 0.0, 0);
       break;
     }
     check_entry(observer, e, r.leaves_zero);
@@ -271,6 +286,41 @@ class PhaseMachine {
     if constexpr (requires { self.on_reset(r); }) self.on_reset(r);
   }
 
+  /// One segment of a flight, to its next event, solved exactly (flight is never stepped).
+  /// Before the apex: the apex, at t = vy / g. After it: the landing, where y falls through the
+  /// level h = l0 sin(alpha), at the positive root of y + vy t - g t^2 / 2 = h; or, where the
+  /// landing was never armed (the apex was below h), `fell` at the level h = 0. With the drop
+  /// d = y - h >= 0 and vy <= 0 that root is t = 2 d / (sqrt(vy^2 + 2 g d) - vy), the quadratic's
+  /// in a form without cancellation (the textbook (vy + sqrt(..)) / g loses every digit where
+  /// d is small). The state there is put on the guard's zero: vy = 0 at the apex, y = h at the
+  /// landing with vy = -sqrt(vy^2 + 2 g d). A segment that ends after the max stride time ends
+  /// the run in `timeout` there, as a step does.
+  template <class Observer>
+  void fly(Observer& observer) {
+    const double g = mode_.model.gravity;
+    State<>& s = flow_.s;
+    Guard next = Guard::apex;
+    double tau = 0.0;
+    if (phase_ == Phase::flight_before_apex) {
+      tau = s.vy / g;
+      s = {s.x + s.vx * tau, s.y + 0.5 * s.vy * tau, s.vx, 0.0};
+    } else {
+      next = flow_.armed ? Guard::landing : Guard::fell;
+      const double level = flow_.armed ? mode_.touchdown_height : 0.0;
+      const double drop = s.y - level;
+      const double speed = std::sqrt(s.vy * s.vy + 2.0 * g * drop);
+      tau = drop > 0.0 ? 2.0 * drop / (speed - s.vy) : 0.0;
+      s = {s.x + s.vx * tau, level, s.vx, -speed};
+    }
+    flow_.t += tau;
+    const Evaluation<> e = flight_evaluation(s);
+    flow_.f = e.derivative;
+    Integrated& self = static_cast<Integrated&>(*this);
+    if constexpr (requires { self.on_flight(tau, next, e); }) self.on_flight(tau, next, e);
+    if (timed_out()) return finish(Status::timeout, observer);
+    apply(next, observer);
+  }
+
   /// Switches to phase p at the current state: the derivative with the new contacts, and the
   /// energy check. Returns the state's evaluation with the new contacts, which stays the
   /// phase's entry evaluation (check_entry) as the reset moves neither the state nor a toe.
@@ -279,7 +329,7 @@ class PhaseMachine {
     mode_.before_vlo = p == Phase::single_before_vlo;
     mode_.after_vlo = p == Phase::single_after_vlo;
     mode_.contacts.double_support = p == Phase::double_support;
-    const Evaluation<> e = evaluate(flow_.s);
+    const Evaluation<> e = in_flight() ? flight_evaluation(flow_.s) : evaluate(flow_.s);
     flow_.f = e.derivative;
     track_energy(e);
     return e;
@@ -290,11 +340,11 @@ class PhaseMachine {
     return zero_guard_direction(guard_rates(g, flow_.s, e, mode_));
   }
 
-  /// Where a phase begins: its failures judged, its transition armed, or taken at once (see
-  /// guards.hpp), with `e` the evaluation at the current state. `zeroed` is the guard the reset
-  /// that began the phase left at zero exactly.
+  /// Where a phase begins: its failures (and liftoff) judged, its transition armed, or taken
+  /// at once (see guards.hpp), with `e` the evaluation at the current state. `zeroed` are the
+  /// guards the reset that began the phase left at zero exactly.
   template <class Observer>
-  void check_entry(Observer& observer, const Evaluation<>& e, std::optional<Guard> zeroed) {
+  void check_entry(Observer& observer, const Evaluation<>& e, GuardSet zeroed) {
     std::optional<Guard> transition;
     for (const GuardRule& r : kGuardRules) {
       if (!active(r, phase_, settings_.rules)) continue;
@@ -302,8 +352,8 @@ class PhaseMachine {
         transition = r.guard;
         continue;
       }
-      const double value = r.guard == zeroed ? 0.0 : guard_value(r.guard, flow_.s, e);
-      if (value < 0.0 || (value == 0.0 && zero_direction(r.guard, e) < 0)) return finish(r.status, observer);
+      const double value = (zeroed & guard_bit(r.guard)) != 0 ? 0.0 : guard_value(r.guard, flow_.s, e);
+      if (value < 0.0 || (value == 0.0 && zero_direction(r.guard, e) < 0)) return apply(r.guard, observer);
     }
     const GuardRule& t = rule_of(*transition);
     const double value = guard_value(t.guard, flow_.s, e);

@@ -46,6 +46,9 @@ struct Stride {
   /// where a family of gaits changes its sequence, these change.
   int touchdowns = 0;
   int takeoffs = 0;
+  /// The phases the stride passed through (its contact sequence), and so its gait.
+  PhaseSet phases = phase_bit(Phase::single_after_vlo);
+  Gait gait() const { return status == Status::ok ? gait_of(phases) : Gait::none; }
   /// Vertical velocity at the last touchdown [m/s]: near 0 the touchdown is nearly tangential,
   /// and the map's derivatives grow like its inverse.
   double touchdown_vy = 0.0;
@@ -55,7 +58,8 @@ namespace detail {
 struct NextVlo {
   Stride* out;
   template <class AnyWalker>
-  void on_event(const AnyWalker&, const Event& e) {
+  void on_event(const AnyWalker& w, const Event& e) {
+    if (e.kind != EventKind::end) out->phases |= phase_bit(w.phase());
     if (e.kind == EventKind::touchdown) {
       ++out->touchdowns;
       out->touchdown_vy = e.state.vy;
@@ -429,6 +433,7 @@ struct FixedPoint {
   double speed = 0.0;       ///< mean forward speed, step_length / step_time [m/s]
   int iterations = 0;       ///< Newton iterations
   double residual = 0.0;    ///< max |P(z*) - z*| [m, m/s]
+  Gait gait = Gait::none;   ///< by the contact sequence of its stride
 };
 
 namespace detail {
@@ -566,6 +571,7 @@ class NewtonRun {
     fp_.step_length = p.step_length;
     fp_.step_time = p.step_time;
     fp_.speed = p.step_length / p.step_time;
+    fp_.gait = gait_of(p.phases);
     fp_.vx = std::sqrt(vlo_horizontal_speed_squared(model_, fp_.energy, z_.y, z_.vy));
   }
 

@@ -21,7 +21,11 @@
 /// so that D is the derivative of the state at the event (on the guard's surface), and the
 /// integration goes on from the event with full steps, as the state's does. A touchdown places
 /// the new toe at x + l0 cos(alpha): its derivative is that of x plus the reach's in l0 and
-/// alpha. At the start, vx0 = sqrt(2 (E - V(y0)) / m - vy0^2) gives the vx row.
+/// alpha. A flight (flight rules) is solved exactly, and so is its tangent: through a segment
+/// of fixed length tau the flow's derivative is [I, tau I; 0, I] (and -g's terms), and each of
+/// its events (apex, landing) is crossed as above, the apex with the guard vy, the landing with
+/// y - l0 sin(alpha); the take-off into flight is crossed as any stance event. At the start,
+/// vx0 = sqrt(2 (E - V(y0)) / m - vy0^2) gives the vx row.
 ///
 /// D is the derivative of the numerical map to within the error of the interpolated event
 /// time (RK4's local error): the tests check it against central differences of the map.
@@ -336,6 +340,20 @@ class Sensitivity {
     d(2) += f.vx * dtau;
     d(3) += f.vy * dtau;
     flow_.start_known = false; // the reset that follows changes the contacts
+  }
+
+  /// Through a flight segment of length tau [s], exactly as the flight is solved: x += vx tau,
+  /// y += vy tau - g tau^2 / 2, vy -= g tau at the segment's length (the crossing of the event
+  /// that ends it, cross, then moves its end with q).
+  void fly(double tau) {
+    d(0) += tau * d(2);
+    d(1) += tau * d(3);
+    for (int j = 0; j < P; ++j) {
+      if (parameters_[j] != Parameter::gravity) continue;
+      d(1)(2 + j) -= 0.5 * tau * tau;
+      d(3)(2 + j) -= tau;
+    }
+    flow_.start_known = false;
   }
 
   /// After the reset of transition r: at a touchdown the stance toe trails and the new toe lands

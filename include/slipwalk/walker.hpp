@@ -11,6 +11,9 @@
 /// instead taken at the end of the first step where its guard has fired, as the seed did; a
 /// touchdown then places a compressed leg.
 ///
+/// Flight (under the flight rules) is not stepped: a walker in flight takes, as its step, the
+/// exact ballistic segment to the flight's next event (PhaseMachine::fly).
+///
 /// A walker may carry a tangent (variational.hpp): the derivatives of its state with respect to
 /// its start and parameters, integrated along the same RK4 steps, with the saltation at each
 /// event. The plain Walker carries none and compiles to the state alone.
@@ -55,11 +58,17 @@ class BasicWalker : public PhaseMachine<BasicWalker<Tangent>> {
     if constexpr (kTangent) tangent_.begin(settings, energy, start, this->flow_.s);
   }
 
-  /// One RK4 step, cut short at the first event in it. Does nothing once the run has ended.
+  /// One RK4 step, cut short at the first event in it; in flight, the segment to the flight's
+  /// next event. Does nothing once the run has ended.
   template <class Observer>
   void step(Observer& observer) {
     this->start(observer);
     if (this->status_ != Status::running) return;
+    if (this->in_flight()) {
+      this->fly(observer);
+      if constexpr (requires { observer.on_step(*this); }) observer.on_step(*this);
+      return;
+    }
     Evaluation<> at_end;
     const State<> end = advance(this->settings_.dt, at_end);
     finish_step(end, at_end, observer);
@@ -136,6 +145,16 @@ class BasicWalker : public PhaseMachine<BasicWalker<Tangent>> {
   /// After the reset of a transition: the tangent's contacts follow (the new toe's position).
   void on_reset(const GuardRule& r) {
     if constexpr (kTangent) tangent_.reset(r, this->settings_);
+  }
+
+  /// After a flight segment of tau [s] to the event of guard g, with `e` the flight's evaluation
+  /// there: the tangent through the exact ballistic flow, then onto the guard's surface.
+  void on_flight(double tau, Guard g, const Evaluation<>& e) {
+    if constexpr (kTangent) {
+      tangent_.fly(tau);
+      tangent_.cross(guard_gradient(g, this->flow_.s, e, this->mode_, this->settings_.touchdown_angle),
+                     e.derivative);
+    }
   }
 
   /// Time of g's zero after the step's start, on the step's cubic Hermite interpolant.

@@ -14,27 +14,46 @@
 
 using namespace slipwalk;
 
-TEST_CASE("Every phase has one transition guard under either rule set", "[guards]") {
-  for (Rules rules : {Rules::physical, Rules::seed}) {
-    std::set<Phase> next;
-    for (Phase p : kPhases) {
+TEST_CASE("Every phase a rule set reaches has one transition guard, and the cycle visits them all",
+          "[guards]") {
+  for (Rules rules : kRuleSets) {
+    INFO("rules " << rules_name(rules));
+    // The phases reached from the start's, by the transitions and the resets of the others.
+    std::set<Phase> reached{Phase::single_after_vlo};
+    for (std::size_t pass = 0; pass < kPhases.size(); ++pass) {
+      for (const GuardRule& r : kGuardRules) {
+        for (Phase p : std::set<Phase>(reached)) {
+          if (active(r, p, rules) && r.event != EventKind::end) reached.insert(r.next);
+        }
+      }
+    }
+    std::set<Phase> next; // of the transitions and the other resets
+    for (Phase p : reached) {
       int transitions = 0;
       for (const GuardRule& r : kGuardRules) {
-        if (!active(r, p, rules) || !r.transition) continue;
-        ++transitions;
+        if (!active(r, p, rules) || r.event == EventKind::end) continue;
         next.insert(r.next);
         CHECK(r.next != p);
+        transitions += r.transition;
       }
       CHECK(transitions == 1);
     }
-    CHECK(next.size() == kPhases.size()); // the cycle visits every phase
+    CHECK(next == reached); // the cycle visits every phase reached
+    CHECK(reached.size() == (rules == Rules::flight ? kPhases.size() : kStancePhases));
   }
   for (std::size_t i = 0; i < kGuardRules.size(); ++i) {
     CHECK(static_cast<std::size_t>(kGuardRules[i].guard) == i); // rule_of indexes by value
-    CHECK((kGuardRules[i].transition == (kGuardRules[i].status == Status::running)));
+    // A row either ends the run with a status or resets and goes on.
+    CHECK(((kGuardRules[i].event == EventKind::end) == (kGuardRules[i].status != Status::running)));
+    CHECK((!kGuardRules[i].transition || kGuardRules[i].event != EventKind::end)); // transitions reset
   }
   CHECK(!active(rule_of(Guard::flight), Phase::single_after_vlo, Rules::seed));
   CHECK(active(rule_of(Guard::flight), Phase::single_after_vlo, Rules::physical));
+  // Under the flight rules a single stance leg that unloads takes off, and above l0 is no failure.
+  CHECK(!active(rule_of(Guard::flight), Phase::single_after_vlo, Rules::flight));
+  CHECK(active(rule_of(Guard::liftoff), Phase::single_after_vlo, Rules::flight));
+  CHECK(active(rule_of(Guard::lead_unloads), Phase::double_support, Rules::flight));
+  for (Phase p : kPhases) CHECK(!active(rule_of(Guard::jumped), p, Rules::flight));
 }
 
 TEST_CASE("Each guard's time derivatives are those of its value along the flow", "[guards]") {
@@ -58,7 +77,9 @@ TEST_CASE("Each guard's time derivatives are those of its value along the flow",
     const double g_plus = along(r.guard, h);
     INFO(r.name << ": dg/dt " << rates.first << ", d2g/dt2 " << rates.second);
     CHECK(rates.first == Approx((g_plus - g_minus) / (2.0 * h)).epsilon(1e-6).margin(1e-9));
-    if (r.guard != Guard::backward) { // see guard_rates: its second derivative is not needed
+    // See guard_rates: backward's second derivative is not needed, and apex's is that of flight,
+    // where it is active (ay constant), not of this stance flow.
+    if (r.guard != Guard::backward && r.guard != Guard::apex) {
       CHECK(rates.second == Approx((g_plus - 2.0 * g_zero + g_minus) / (h * h)).epsilon(1e-4).margin(1e-5));
     }
   }
@@ -74,7 +95,7 @@ TEST_CASE("A guard at zero moves to the side of its first non-zero derivative", 
 
 TEST_CASE("The lanes' step check fires and arms exactly where the walker's does", "[guards][lockstep]") {
   // step_end_fires (the lockstep lanes') against check_step_end (the walker's) at step ends in
-  // every phase, under both rule sets, armed or not, with each guard's value on either side of
+  // every phase, under every rule set, armed or not, with each guard's value on either side of
   // zero, at zero, and NaN; in one walker and in a pack of kLanes lanes (lane by lane).
   const ModelConstants<> c = model_constants(ModelParameters{});
   const double l0 = c.rest_length;
@@ -123,8 +144,9 @@ TEST_CASE("The lanes' step check fires and arms exactly where the walker's does"
   };
   int fired = 0;
   int cases = 0;
-  for (Rules rules : {Rules::physical, Rules::seed}) {
+  for (Rules rules : kRuleSets) {
     for (Phase p : kPhases) {
+      if (in_flight(p)) continue; // never stepped: no lane holds a walker in flight
       for (bool armed : {false, true}) {
         const Mode<> mode = mode_in(p);
         // Near the timeout for some: t + dt - last VLO against max_stride_time.

@@ -94,11 +94,13 @@ TEST_CASE("Each enumeration's names are one table: its values in order, each nam
   check_round_trip(kEventKindNames);
   check_round_trip(kRulesNames);
   check_round_trip(kJacobianNames);
+  check_round_trip(kGaitNames);
   // The files' flag values are the enumerators' values, in order (the end reasons from 0 up).
   for (std::size_t i = 0; i < kEndReasons.size(); ++i) CHECK(static_cast<std::size_t>(kEndReasons[i]) == i);
   for (std::size_t i = 0; i < kFileStatuses.size(); ++i)
     CHECK(static_cast<int>(kFileStatuses[i]) == int(i) - 1);
   // The C++ names are the files' spelling, which users' scripts read.
   CHECK(end_reason_name(EndReason::stops_bounding_stable_gaits) == "stops_bounding_stable_gaits");
-  CHECK(flag_set(kPhaseNames).meanings == "single_before_vlo single_after_vlo double_support");
+  CHECK(flag_set(kPhaseNames).meanings ==
+        "single_before_vlo single_after_vlo double_support flight_before_apex flight_after_apex");
 }

@@ -52,30 +52,46 @@ bool same_state(const State<>& a, const State<>& b) {
 
 /// Nine walkers near the stable gait at E = 807 J, alpha_17 of the seed grid, each with its own
 /// stiffness and energy, advanced alone by 35 i RK4 steps: the lanes receive them in single
-/// support before and after the VLO and in double support.
+/// support before and after the VLO and in double support. `running`: near the running gait of
+/// the flight rules at 1784.8 J, k = 20 kN/m, alpha = 1.18682, received in stance and in flight
+/// (the odd ones stopped before or after an apex).
 template <class W>
-std::vector<Job<W>> walkers_in_every_phase(std::set<Phase>& phases) {
+std::vector<Job<W>> walkers_in_every_phase(std::set<Phase>& phases, bool running) {
   const Grid grid;
   std::vector<Job<W>> jobs;
   for (int i = 0; i < 9; ++i) {
     WalkSettings s;
-    s.model.stiffness = 13600.0 + 100.0 * i;
-    s.touchdown_angle = grid.alpha.value(17);
+    s.model.stiffness = (running ? 19600.0 : 13600.0) + 100.0 * i;
+    s.touchdown_angle = running ? 1.18682 : grid.alpha.value(17);
+    s.rules = running ? Rules::flight : Rules::physical;
     s.dt = 1e-3;
     s.goal = {0, 6};
-    jobs.push_back({make_walker<W>(s, 807.0 + 0.25 * i, {0.968, 0.0}), {}, i});
+    const double energy = (running ? 1784.8 : 807.0) + 0.25 * i;
+    jobs.push_back({make_walker<W>(s, energy, {running ? 0.9 : 0.968, 0.0}), {}, i});
     Job<W>& job = jobs.back();
     for (int k = 0; k < 35 * i && job.walker.status() == Status::running; ++k) job.walker.step(job.observer);
+    // A flight is one step or two (to the apex, then to the landing): some are stopped in it.
+    const Phase in_flight = i % 4 == 1 ? Phase::flight_before_apex : Phase::flight_after_apex;
+    while (running && i % 2 == 1 && job.walker.phase() != in_flight &&
+           job.walker.status() == Status::running) {
+      job.walker.step(job.observer);
+    }
     phases.insert(job.walker.phase());
   }
   return jobs;
 }
 
 template <int L, class W = Walker>
-void check_lockstep_matches_single_runs() {
+void check_lockstep_matches_single_runs(bool running = false) {
   std::set<Phase> phases;
-  std::vector<Job<W>> batch = walkers_in_every_phase<W>(phases);
-  REQUIRE(phases.size() == kPhases.size());
+  std::vector<Job<W>> batch = walkers_in_every_phase<W>(phases, running);
+  if (running) {
+    CHECK(phases.count(Phase::flight_before_apex) == 1);
+    CHECK(phases.count(Phase::flight_after_apex) == 1);
+    CHECK(phases.count(Phase::single_before_vlo) + phases.count(Phase::single_after_vlo) > 0);
+  } else {
+    REQUIRE(phases.size() == kStancePhases); // every phase the lanes step
+  }
   std::vector<Job<W>> alone = batch;
   for (Job<W>& job : alone) job.walker.run(job.observer);
 
@@ -132,6 +148,17 @@ TEST_CASE("Walkers entering the lanes in every phase, each with its own model, e
   check_lockstep_matches_single_runs<4>();
   check_lockstep_matches_single_runs<8>();
   if constexpr (kLanes != 4 && kLanes != 8) check_lockstep_matches_single_runs<kLanes>();
+#endif
+}
+
+TEST_CASE("Running walkers entering the lanes in stance and in flight end as alone", "[lockstep][flight]") {
+  // A walker in flight flies on its own and re-enters its lane where it lands.
+  check_lockstep_matches_single_runs<1>(true);
+  check_lockstep_matches_single_runs<1, TangentWalker>(true);
+#if SLIPWALK_SIMD
+  check_lockstep_matches_single_runs<4>(true);
+  check_lockstep_matches_single_runs<4, TangentWalker>(true);
+  if constexpr (kLanes != 4) check_lockstep_matches_single_runs<kLanes>(true);
 #endif
 }
 
