@@ -49,7 +49,8 @@ int parse_find_fixed_points_command(int argc, const char* const* argv, FindFixed
   CLI::Option* energy_option = app.add_option("--energy", c.energy, "energy [J] (point mode)");
   CLI::Option* alpha_option =
       app.add_option("--alpha", c.point.touchdown_angle, "touchdown angle [rad] (point mode)");
-  CLI::Option* rules_option = app.add_option("--rules", rules, "rule set in point mode: physical or seed");
+  CLI::Option* rules_option =
+      app.add_option("--rules", rules, "rule set in point mode: physical, seed or flight");
   app.add_option("--guess", guesses, "a further Newton start Y,VY [m, m/s] (point mode; repeatable)")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   std::string config_path;

@@ -100,7 +100,7 @@ int parse_scan_grid_command(int argc, const char* const* argv, ScanGridCommand& 
   app.add_option("--config", c.config_path, "experiment file (TOML); command-line options override it");
   CLI::Option* threads_option = app.add_option("--threads", c.threads, "OpenMP threads (default: all cores)");
   CLI::Option* rules_option =
-      app.add_option("--rules", rules, "rule set: physical or seed")->default_str("physical");
+      app.add_option("--rules", rules, "rule set: physical, seed or flight")->default_str("physical");
   app.add_flag("-q,--quiet", c.quiet, "no progress line on stderr");
   const IntegratorOptions integrator_options(app, c.integrator);
 

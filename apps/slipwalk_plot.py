@@ -61,7 +61,7 @@ FIGURE_SIZES = {
 }
 
 #: The schema version of each file kind this script reads.
-SCHEMAS = {"scan": 1, "walk": 1, "fixed_points": 2, "atlas": 1}
+SCHEMAS = {"scan": 1, "walk": 2, "fixed_points": 3, "atlas": 1}
 
 LEG_COLOURS = ("tab:blue", "tab:orange")
 STABLE_STYLE = dict(marker="o", color="tab:green", edgecolor="black", linewidth=0.5, s=32, zorder=5)

@@ -20,16 +20,16 @@ void print_header(const WalkSpec& spec) {
       "steps\n",
       spec.energy, spec.touchdown_angle, spec.start.y, spec.start.vy,
       std::string(rules_name(spec.rules)).c_str(), spec.dt, spec.steps);
-  std::printf("%7s %11s %12s %13s %12s %16s %13s\n", "stride", "t [s]", "y [m]", "vy [m/s]", "vx [m/s]",
-              "step length [m]", "energy error");
+  std::printf("%7s %11s %12s %13s %12s %16s %13s  %s\n", "stride", "t [s]", "y [m]", "vy [m/s]", "vx [m/s]",
+              "step length [m]", "energy error", "gait");
 }
 
 void print_vlos(const WalkResult& r) {
   for (const TrajectoryEvent& e : r.events) {
     if (e.event.kind != EventKind::vlo) continue;
     const State<>& s = e.event.state;
-    std::printf("%7d %11.6f %12.9f %+13.9f %12.9f %16.9f %+13.2e\n", e.event.count, e.event.t, s.y, s.vy,
-                s.vx, e.event.step_length, e.energy_error);
+    std::printf("%7d %11.6f %12.9f %+13.9f %12.9f %16.9f %+13.2e  %s\n", e.event.count, e.event.t, s.y, s.vy,
+                s.vx, e.event.step_length, e.energy_error, std::string(gait_name(e.gait)).c_str());
   }
   std::printf("end: %s at t = %.6f s after %d steps and %d strides; largest energy error %.2e\n",
               std::string(status_name(r.status)).c_str(), r.end_time, r.steps, r.strides, r.max_energy_error);

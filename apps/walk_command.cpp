@@ -36,7 +36,7 @@ int parse_walk_command(int argc, const char* const* argv, WalkCommand& command) 
          range_help("a run with no VLO for this long ends in timeout [s]", kMinStrideTime, kMaxStrideTime))
       ->capture_default_str();
   CLI::Option* rules_option =
-      app.add_option("--rules", rules, "rule set: physical or seed")->default_str("physical");
+      app.add_option("--rules", rules, "rule set: physical, seed or flight")->default_str("physical");
   std::string config_path;
   app.add_option("--config", config_path,
                  "experiment file (TOML): its [model] table and rules; command-line options override them");

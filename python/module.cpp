@@ -43,7 +43,9 @@ the executables write (walk.h5, fixed_points.h5, scan.h5). SI units; angles in r
 the horizontal. Bad arguments raise slipwalk.Error, a ValueError, with the executables' message.)";
   m.attr("__version__") = SLIPWALK_VERSION_STRING;
   py::register_exception<Error>(m, "Error", PyExc_ValueError);
-  m.attr("RULE_SETS") = py::make_tuple(rules_name(Rules::physical), rules_name(Rules::seed));
+  py::tuple rule_sets(kRuleSets.size());
+  for (std::size_t i = 0; i < kRuleSets.size(); ++i) rule_sets[i] = std::string(rules_name(kRuleSets[i]));
+  m.attr("RULE_SETS") = rule_sets;
   // The parameter registry, by name: what the command lines, files and this module call each.
   py::dict parameters;
   for (const ParameterInfo& r : kRegistry) {

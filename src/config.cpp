@@ -214,7 +214,7 @@ Setter model_table(ModelParameters& model, const std::string& source) {
   return table(std::move(setters), source);
 }
 
-/// `rules = "physical"` or `"seed"`.
+/// `rules = "physical"`, `"seed"` or `"flight"`.
 Setter rules_key(Rules& rules, const std::string& source) {
   return [&rules, source](const toml::node& n, const std::string& key) {
     const auto v = n.as_string();
@@ -249,7 +249,7 @@ toml::table parse_toml(std::string_view text, const std::string& source) {
 
 Rules parse_rules(const std::string& name) {
   if (const std::optional<Rules> r = kRulesNames.parse(name)) return *r;
-  throw Error("unknown rule set " + quote(name) + " (choose physical or seed)");
+  throw Error("unknown rule set " + quote(name) + " (choose physical, seed or flight)");
 }
 
 ScanSpec parse_scan_config(std::string_view text, const std::string& source, ScanSpec spec) {

@@ -114,10 +114,11 @@ FixedPointsFile read_fixed_points_file(const std::string& path) {
 }
 
 std::string fixed_points_table(const FixedPointsReport& r) {
-  std::string out = format(
-      "%4s %7s %8s %13s %10s  %-20s %-20s %8s %-8s %-20s %-20s %7s %7s %7s %3s %8s  %s\n", "#", "E [J]",
-      "alpha", "y* [m]", "vy* [m/s]", "lambda_1", "lambda_2", "|lambda|", "stable", "lambda_1^2 (2 str.)",
-      "lambda_2^2", "step[m]", "T [s]", "v [m/s]", "it", "residual", r.mode == "scan" ? "from y0_index" : "");
+  std::string out =
+      format("%4s %7s %8s %13s %10s  %-20s %-20s %8s %-8s %-20s %-20s %7s %7s %7s %3s %8s  %-7s  %s\n", "#",
+             "E [J]", "alpha", "y* [m]", "vy* [m/s]", "lambda_1", "lambda_2", "|lambda|", "stable",
+             "lambda_1^2 (2 str.)", "lambda_2^2", "step[m]", "T [s]", "v [m/s]", "it", "residual", "gait",
+             r.mode == "scan" ? "from y0_index" : "");
   for (std::size_t i = 0; i < r.gaits.size(); ++i) {
     const FixedPoint& g = r.gaits[i];
     std::string from;
@@ -128,12 +129,12 @@ std::string fixed_points_table(const FixedPointsReport& r) {
     }
     out += format(
         "%4zu %7.2f %8.5f %13.10f %+10.2e  %-20s %-20s %8.5f %-8s %-20s %-20s %7.4f %7.4f %7.4f %3d %8.1e  "
-        "%s\n",
+        "%-7s  %s\n",
         i, g.energy, g.alpha, g.z.y, g.z.vy, complex_text(g.eig.values[0]).c_str(),
         complex_text(g.eig.values[1]).c_str(), g.eig.max_modulus, g.stable ? "stable" : "unstable",
         complex_text(g.eig.values[0] * g.eig.values[0]).c_str(),
         complex_text(g.eig.values[1] * g.eig.values[1]).c_str(), g.step_length, g.step_time, g.speed,
-        g.iterations, g.residual, from.c_str());
+        g.iterations, g.residual, std::string(gait_name(g.gait)).c_str(), from.c_str());
   }
   std::string near;
   for (std::size_t i = 0; i < r.gaits.size(); ++i) {

@@ -62,8 +62,11 @@ inline std::string validate(const WalkSpec& s) {
     return "alpha must lie in (0, pi/2] rad";
   }
   const double l0 = s.model.leg_length;
-  if (!(s.start.y > 0.0 && s.start.y <= l0))
-    return "start height y must lie in (0, l0] = (0, " + number(l0) + "] m";
+  if (s.rules == Rules::flight) { // above l0 a start in flight (at its apex where vy = 0)
+    if (!(s.start.y > 0.0 && std::isfinite(s.start.y))) return "start height y must be positive and finite";
+  } else if (!(s.start.y > 0.0 && s.start.y <= l0)) {
+    return "start height y must lie in (0, l0] = (0, " + number(l0) + "] m (above l0 under the flight rules)";
+  }
   if (!std::isfinite(s.start.vy)) return "vertical velocity vy must be finite";
   if (vlo_horizontal_speed_squared(s.model, s.energy, s.start.y, s.start.vy) < 0.0) {
     const double needed = vlo_potential(s.model, s.start.y) + 0.5 * s.model.mass * s.start.vy * s.start.vy;
@@ -94,15 +97,19 @@ struct TrajectoryEvent {
   Event event;
   int leg;             ///< 1 or 2: the leg of `event.toe`
   double energy_error; ///< (E - E0) / E0 at the event, with the contacts after its reset
+  Gait gait;           ///< vlo: the gait of the stride that ends there (its contact sequence); else none
 };
 
 /// The most samples a walk of `spec` (validated) can record. Between two VLOs there is one
 /// touchdown and at most max_stride_time (and the step that passes it), so the walk lasts at
 /// most `steps` such intervals; a sample is kept every `sample_every` RK4 steps, and after each
-/// of the three events of an interval.
+/// of the three events of an interval (five with flight: take-off, apex, touchdown, VLO and a
+/// take-off of a trailing leg).
 inline std::int64_t max_samples(const WalkSpec& s, int sample_every) {
   const double rk4_steps = s.steps * std::ceil(s.max_stride_time / s.dt + 1.0);
-  return static_cast<std::int64_t>(std::ceil(rk4_steps / sample_every)) + 3 * std::int64_t{s.steps} + 3;
+  const std::int64_t events = s.rules == Rules::flight ? 5 : 3;
+  return static_cast<std::int64_t>(std::ceil(rk4_steps / sample_every)) + events * std::int64_t{s.steps} +
+         events;
 }
 
 /// A problem with recording the trajectory of `spec` (validated) within kMaxTrajectoryBytes,
@@ -144,7 +151,14 @@ class TrajectoryRecorder {
       : start_energy_(start_energy), sample_every_(sample_every) {}
 
   void on_event(const Walker& w, const Event& e) {
-    events_.push_back({e, leg_of(w, e.kind), (w.energy() - start_energy_) / start_energy_});
+    Gait gait = Gait::none;
+    if (e.kind == EventKind::vlo) {
+      gait = gait_of(stride_phases_);
+      stride_phases_ = phase_bit(Phase::single_after_vlo);
+    } else if (e.kind != EventKind::end) {
+      stride_phases_ |= phase_bit(w.phase());
+    }
+    events_.push_back({e, leg_of(w, e.kind), (w.energy() - start_energy_) / start_energy_, gait});
     if (e.kind == EventKind::start) {
       record(w); // no step comes before it
     } else {
@@ -167,7 +181,8 @@ class TrajectoryRecorder {
 
   static int leg_of(const Walker& w, EventKind kind) {
     // At a take-off the event's toe is the trailing leg's, which has just left the ground.
-    const int index = kind == EventKind::takeoff ? 1 - lead_index(w) : lead_index(w);
+    // Into flight, the stance (leading) leg leaves.
+    const int index = kind == EventKind::takeoff && !w.in_flight() ? 1 - lead_index(w) : lead_index(w);
     return index + 1;
   }
 
@@ -178,7 +193,7 @@ class TrajectoryRecorder {
     const int trail = 1 - lead;
     const std::array<GroundForce, 2> by_role = w.ground_forces();
     TrajectorySample s{w.time(), w.state(), w.phase(), {kSwing, kSwing}, {}, w.energy_parts()};
-    s.toe[lead] = w.lead_toe();
+    if (!w.in_flight()) s.toe[lead] = w.lead_toe(); // in flight neither toe is on the ground
     s.force[lead] = by_role[0];
     s.force[trail] = by_role[1];
     if (w.phase() == Phase::double_support) s.toe[trail] = w.trail_toe();
@@ -190,6 +205,7 @@ class TrajectoryRecorder {
   int sample_every_;
   std::int64_t steps_seen_ = 0;
   bool event_since_sample_ = false;
+  PhaseSet stride_phases_ = 0; ///< the phases of the stride so far (from the start or the last VLO)
   std::vector<TrajectoryEvent> events_;
   std::vector<TrajectorySample> samples_;
 };

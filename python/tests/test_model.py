@@ -24,7 +24,7 @@ def test_bad_model_raises_the_executables_message(field, flag, value):
 
 
 def test_rule_sets_by_name():
-    assert slipwalk.RULE_SETS == ("physical", "seed")
+    assert slipwalk.RULE_SETS == ("physical", "seed", "flight")
     for rules in slipwalk.RULE_SETS:
         assert slipwalk.walk(839, 1.068, steps=30, rules=rules).attrs["rules"] == rules
     with pytest.raises(ValueError) as raised:

@@ -11,6 +11,7 @@
 #include <slipwalk/trajectory.hpp>
 
 #include <slipwalk/io/scan_file.hpp>
+#include <slipwalk/io/walk_file.hpp>
 #include "h5.hpp"
 #include "process.hpp"
 
@@ -27,6 +28,7 @@ const std::string kStable = " --energy 839 --alpha 1.068 --y0 0.995";
 struct VloRow {
   int stride;
   double t, y, vy, vx, step_length, energy_error;
+  std::string gait;
 };
 
 /// walk's stdout: the VLO rows, and the status and time of its `end:` line.
@@ -42,8 +44,10 @@ WalkOutput parse(const std::string& out) {
   for (std::string line; std::getline(lines, line);) {
     VloRow r{};
     char status[32];
-    if (std::sscanf(line.c_str(), "%d %lf %lf %lf %lf %lf %lf", &r.stride, &r.t, &r.y, &r.vy, &r.vx,
-                    &r.step_length, &r.energy_error) == 7) {
+    char gait[32];
+    if (std::sscanf(line.c_str(), "%d %lf %lf %lf %lf %lf %lf %31s", &r.stride, &r.t, &r.y, &r.vy, &r.vx,
+                    &r.step_length, &r.energy_error, gait) == 8) {
+      r.gait = gait;
       parsed.vlos.push_back(r);
     } else if (std::sscanf(line.c_str(), "end: %31s at t = %lf s", status, &parsed.end_time) == 2) {
       parsed.status = status;
@@ -79,7 +83,7 @@ TEST_CASE("walk smoke test: the VLO table and a file that holds the trajectory o
 
   const h5::Reader file(out);
   CHECK(file.string_attribute("slipwalk_file") == "walk");
-  CHECK(file.int_attribute("slipwalk_schema") == 1);
+  CHECK(file.int_attribute("slipwalk_schema") == kWalkSchemaVersion);
   CHECK(file.string_attribute("program") == "walk");
   CHECK(file.string_attribute("command_line").find("--alpha 1.068") != std::string::npos);
   CHECK(file.string_attribute("status") == "ok");
@@ -178,6 +182,32 @@ TEST_CASE("The VLO table of walk is that of the scan for the same configurations
   CHECK(failed >= 3);
 }
 
+TEST_CASE("walk names each stride's gait: walking, and running under the flight rules",
+          "[app][walk][flight]") {
+  const Run walking = run(kWalk + kStable + " --steps 4");
+  REQUIRE(walking.exit_code == 0);
+  const WalkOutput w = parse(walking.out);
+  REQUIRE(w.vlos.size() >= 3);
+  for (const VloRow& r : w.vlos) CHECK(r.gait == "walking");
+  // The running gait of 5 m/s at alpha = 68 deg, k = 20 kN/m, from near its VLO.
+  const Run running = run(
+      kWalk + " --rules flight --stiffness 20000 --energy 1784.8 --alpha 1.18682 --y0 0.8956515 --steps 4");
+  REQUIRE(running.exit_code == 0);
+  const WalkOutput r = parse(running.out);
+  CHECK(r.status == "ok");
+  REQUIRE(r.vlos.size() >= 3);
+  for (const VloRow& row : r.vlos) {
+    CHECK(row.gait == "running");
+    CHECK(std::fabs(row.y - 0.8956515) < 1e-6); // the fixed point's VLO, stride after stride
+  }
+  // A start above l0 under the flight rules is a start in flight, at its apex.
+  const Run hop = run(kWalk + " --rules flight --energy 950 --alpha 1.3 --y0 1.1 --steps 2");
+  CHECK(hop.exit_code == 0);
+  CHECK(parse(hop.out).status == "ok");
+  // Under the physical rules the same start is refused.
+  CHECK(run(kWalk + " --energy 950 --alpha 1.3 --y0 1.1 --steps 2").exit_code != 0);
+}
+
 TEST_CASE("walk refuses bad input in one line and touches no file", "[app][walk][bad-input]") {
   const ScratchDir dir;
   const std::string sentinel = (dir / "existing.h5").string();
@@ -204,6 +234,8 @@ TEST_CASE("walk refuses bad input in one line and touches no file", "[app][walk]
       {kStable + " --steps 0", "steps must be at least 1 and at most"},
       {kStable + " --every 0", "every must be at least 1"},
       {kStable + " --rules fancy", "unknown rule set 'fancy'"},
+      {kStable + " --rules running", "unknown rule set 'running'"},
+      {alpha + " --y0 0 --rules flight", "start height y must be positive"},
       {kStable + " --bogus 3", "--bogus"},
       {alpha, "Exactly 1 option from [--y0,--y] is required"},
       {alpha + " --y0 0.995 --y 0.995 --vy 0", "excludes"},

@@ -52,7 +52,7 @@ def write_fixed_points(path, points, candidates):
     n = len(points)
     with h5py.File(path, "w") as f:
         f.attrs["slipwalk_file"] = np.bytes_("fixed_points")
-        f.attrs["slipwalk_schema"] = np.int64(2)
+        f.attrs["slipwalk_schema"] = np.int64(3)
         f.attrs["rules"] = np.bytes_("physical")
         f.attrs["integrator"] = np.bytes_("rk4")
         for name, value in (("mass", 80.0), ("leg_length", 1.0), ("stiffness", 14000.0), ("gravity", 9.81)):

@@ -53,7 +53,8 @@ TEST_CASE("Configuration errors name the problem and its line", "[config]") {
   CHECK(error_of("dt = \"fast\"\n") == "test.toml:1: dt must be a number");
   CHECK(error_of("[energy]\ncount = 2.5\n") == "test.toml:2: energy.count must be an integer");
   CHECK(error_of("locate_events = 1\n") == "test.toml:1: locate_events must be true or false");
-  CHECK(error_of("rules = \"fancy\"\n") == "test.toml:1: unknown rule set 'fancy' (choose physical or seed)");
+  CHECK(error_of("rules = \"fancy\"\n") ==
+        "test.toml:1: unknown rule set 'fancy' (choose physical, seed or flight)");
   const std::string malformed = error_of("dt = 1e-3\n[model\nmass = 80\n");
   CHECK(malformed.rfind("test.toml:2: malformed TOML", 0) == 0);
 }

@@ -18,7 +18,7 @@
 namespace slipwalk {
 
 /// The layout version this build writes and reads (root attribute `slipwalk_schema`).
-inline constexpr std::int64_t kFixedPointsSchemaVersion = 2; // 2: near_bifurcation
+inline constexpr std::int64_t kFixedPointsSchemaVersion = 3; // 2: near_bifurcation; 3: gait
 
 /// The RK4 step of the stride map find_fixed_points (and the Python module) take unless told
 /// otherwise [s]: a tenth of the scan's, so that the map's error stays far below Newton's
@@ -49,7 +49,7 @@ struct FixedPointsReport {
 };
 
 /// The variables on `fixed_point`: one gait each.
-inline constexpr std::array<Field<FixedPoint>, 15> kFixedPointFields{{
+inline constexpr std::array<Field<FixedPoint>, 16> kFixedPointFields{{
     {"energy", "J", "total energy", FieldType::float64, [](const FixedPoint& g, int) { return g.energy; },
      [](FixedPoint& g, int, double v) { g.energy = v; }},
     {"alpha", "rad", "touchdown angle", FieldType::float64, [](const FixedPoint& g, int) { return g.alpha; },
@@ -92,6 +92,10 @@ inline constexpr std::array<Field<FixedPoint>, 15> kFixedPointFields{{
     {"eig_im", "1", "eigenvalue of dP/dz, imaginary part", FieldType::float64,
      [](const FixedPoint& g, int i) { return g.eig.values[i].imag(); },
      [](FixedPoint& g, int i, double v) { g.eig.values[i].imag(v); }, "eig", nullptr, "/eigenvalues/#/im"},
+    {"gait", "", "the gait, by the contact sequence of its stride", FieldType::int8,
+     [](const FixedPoint& g, int) { return double(g.gait); },
+     [](FixedPoint& g, int, double v) { g.gait = Gait(int(v)); }, nullptr,
+     [] { return flag_set(kGaitNames); }},
 }};
 
 /// The variables on `candidate`: the grid configurations of a scan that met the seed's

@@ -19,7 +19,7 @@
 namespace slipwalk {
 
 /// The layout version this build writes and reads (root attribute `slipwalk_schema`).
-inline constexpr std::int64_t kWalkSchemaVersion = 1;
+inline constexpr std::int64_t kWalkSchemaVersion = 2; // 2: event_gait, the flight phases and apex
 
 /// The variables on `sample`: the trajectory, one sample after every `every`-th RK4 step, after
 /// every step that ends at an event, and at the start.
@@ -63,7 +63,7 @@ inline constexpr std::array<Field<TrajectorySample>, 12> kTrajectoryFields{{
 }};
 
 /// The variables on `event`: every event of the walk, the start first and the end last.
-inline constexpr std::array<Field<TrajectoryEvent>, 11> kEventFields{{
+inline constexpr std::array<Field<TrajectoryEvent>, 12> kEventFields{{
     {"event_time", "s", "time of the event", FieldType::float64,
      [](const TrajectoryEvent& e, int) { return e.event.t; },
      [](TrajectoryEvent& e, int, double v) { e.event.t = v; }},
@@ -103,6 +103,10 @@ inline constexpr std::array<Field<TrajectoryEvent>, 11> kEventFields{{
     {"event_energy_error", "1", "(E - E0) / E0 at the event", FieldType::float64,
      [](const TrajectoryEvent& e, int) { return e.energy_error; },
      [](TrajectoryEvent& e, int, double v) { e.energy_error = v; }},
+    {"event_gait", "", "vlo: the gait of the stride that ends there, by its contact sequence; else none",
+     FieldType::int8, [](const TrajectoryEvent& e, int) { return double(e.gait); },
+     [](TrajectoryEvent& e, int, double v) { e.gait = Gait(int(v)); }, nullptr,
+     [] { return flag_set(kGaitNames); }},
 }};
 
 /// The walk file's whole content for the walk `result` of `spec`: the root attributes (the
