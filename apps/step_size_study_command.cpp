@@ -29,6 +29,8 @@ int parse_step_size_study_command(int argc, const char* const* argv, StepSizeStu
   if (const int code = parse_command_line(app, argc, argv); code >= 0) return code;
   return run_reporting("step_size_study", [&] {
     c.settings.rules = parse_rules(rules);
+    // The study compares located events with the seed's unlocated ones, which flight has not.
+    if (c.settings.rules == Rules::flight) throw Error("step_size_study does not run the flight rules");
     if (const std::string problem = validate(c.reference); !problem.empty()) throw Error(problem);
     if (c.settings.goal.strides < 1 || c.settings.goal.strides > 100) {
       throw Error("strides must be between 1 and 100");

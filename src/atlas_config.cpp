@@ -204,6 +204,9 @@ AtlasSpec default_atlas_spec() {
 std::string validate(const AtlasSpec& s) {
   if (s.mode != "families" && s.mode != "region")
     return "mode must be families or region, got '" + s.mode + "'";
+  // Its families' ends and contact-sequence tests know walking only: a family would pass from
+  // walking into running unseen.
+  if (s.settings.rules == Rules::flight) return "gait_atlas does not follow gaits under the flight rules";
   if (std::string problem = validate(s.settings.model); !problem.empty()) return problem;
   for (const auto& [p, v] :
        {std::pair{Parameter::map_dt, s.settings.dt}, std::pair{Parameter::energy, s.energy},

@@ -50,6 +50,9 @@ inline std::string validate(const ScanSpec& s) {
     return {};
   };
   if (std::string problem = validate(s.model); !problem.empty()) return problem;
+  // Unlocated events are the seed's way, for comparisons with its counts; flight has none.
+  if (s.rules == Rules::flight && !s.locate_events)
+    return "the flight rules locate every event (no unlocated events)";
   for (Parameter p : kScanParameters) {
     if (const Axis* a = s.grid.axis(p)) {
       if (std::string problem = axis(*a, parameter_name(p)); !problem.empty()) return problem;

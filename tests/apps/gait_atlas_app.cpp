@@ -80,6 +80,8 @@ TEST_CASE("gait_atlas refuses bad input in one line and touches no file", "[app]
       {" --energy 839 --alpha 1.15 --start 0.9", "--start takes Y,VY"},
       {" --energy 700 --alpha 1.15", "below the potential energy"},
       {" --energy 839 --alpha 1.15 --rules fancy", "unknown rule set 'fancy'"},
+      {" --energy 839 --alpha 1.15 --rules flight",
+       "gait_atlas does not follow gaits under the flight rules"},
       {" --energy 839 --alpha 1.15 --bogus 3", "--bogus"},
       // Every numeric setting within its registry row's range, as in every other app: a difference
       // step of 1e-17 made rounding noise of the Jacobian (30 s and garbage), 10^5 threads crashed

@@ -80,6 +80,7 @@ TEST_CASE("scan_grid refuses bad input in one line and touches no file", "[app][
       {"--config " + (dir / "missing.toml").string(), "missing.toml cannot be read"},
       {"--threads 0", "threads must be at least 1"},
       {"--rules fancy", "unknown rule set 'fancy'"},
+      {"--rules flight --unlocated-events", "the flight rules locate every event"},
   };
   for (const auto& c : cases) {
     const Run r = run(kScanGrid + kTiny + " --overwrite -o " + sentinel + " " + c.args);

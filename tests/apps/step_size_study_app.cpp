@@ -24,7 +24,7 @@ TEST_CASE("step_size_study smoke test: a table of seven steps for each example g
 }
 
 TEST_CASE("step_size_study refuses bad input in one line", "[app][step_size_study][bad-input]") {
-  for (const char* args : {"--rules fancy", "--rtol -1", "--strides 0", "--bogus"}) {
+  for (const char* args : {"--rules fancy", "--rules flight", "--rtol -1", "--strides 0", "--bogus"}) {
     const Run r = run(kStudy + " " + args);
     INFO("step_size_study " << args << " -> exit " << r.exit_code << ", stderr: " << r.err);
     CHECK(r.exit_code != 0);

@@ -102,6 +102,30 @@ TEST_CASE("RK4 at dt = 1 ms and CVODE agree on a spread of the seed grid under b
   }
 }
 
+TEST_CASE("RK4 and CVODE agree on running strides of the flight rules, flights solved alike",
+          "[cross][cvode][flight]") {
+  // Near the running gait of 5 m/s at alpha = 68 deg, k = 20 kN/m: the stances integrated by
+  // each, the flights between them by the same exact solution.
+  WalkSettings s;
+  s.model.stiffness = 20000.0;
+  s.touchdown_angle = 1.18682;
+  s.rules = Rules::flight;
+  s.dt = 1e-4;
+  s.goal = {4, 0};
+  const double energy = 1784.8;
+  for (const VloState z : {VloState{0.9, 0.0}, VloState{0.88, 0.05}}) {
+    Walker rk4(s, energy, z);
+    CvodeWalker cvode(s, energy, z, CvodeOptions{1e-12, 1e-12, 0.01});
+    REQUIRE(rk4.run() == Status::ok);
+    REQUIRE(cvode.run() == Status::ok);
+    CHECK(rk4.steps() == cvode.steps());
+    CHECK(std::fabs(rk4.time() - cvode.time()) < 1e-8);
+    CHECK(std::fabs(rk4.state().y - cvode.state().y) < 1e-8);
+    CHECK(std::fabs(rk4.state().vy - cvode.state().vy) < 1e-8);
+    CHECK(std::fabs(rk4.state().x - cvode.state().x) < 1e-8);
+  }
+}
+
 TEST_CASE("A grazing flight that default CVODE steps pass over is seen with the RK4 step",
           "[cross][cvode][grazing]") {
   // E = 822 J, alpha_11, y0_7 of the seed grid: the stance leg extends past l0 by about 7 um for

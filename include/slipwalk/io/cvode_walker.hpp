@@ -52,25 +52,32 @@ class CvodeWalker : public PhaseMachine<CvodeWalker> {
   CvodeWalker(const CvodeWalker&) = delete;
   CvodeWalker& operator=(const CvodeWalker&) = delete;
 
-  /// One CVODE step, cut short at the first root in it. Does nothing once the run has ended.
+  /// One CVODE step, cut short at the first root in it; in flight, the segment to the flight's
+  /// next event, solved exactly as for RK4 (PhaseMachine::fly), and CVODE starts afresh where
+  /// the flight lands. Does nothing once the run has ended.
   template <class Observer>
   void step(Observer& observer) {
     start(observer);
     if (status_ != Status::running) return;
-    if (!cvode_) restart(); // the first step of a run, begun here or by run()
-    const Advance a = advance();
-    flow_.t = a.t;
-    flow_.s = a.state;
-    switch (a.kind) {
-    case Advance::Kind::step:
-      track_energy(evaluate(flow_.s));
-      if (timed_out()) finish(Status::timeout, observer);
-      break;
-    case Advance::Kind::root:
-      apply(a.guard, observer);
-      if (status_ == Status::running) restart();
-      break;
-    case Advance::Kind::failure: finish(Status::integration_failed, observer); break;
+    if (in_flight()) {
+      fly(observer);
+      if (status_ == Status::running && !in_flight()) restart();
+    } else {
+      if (!cvode_) restart(); // the first step of a run, begun here or by run()
+      const Advance a = advance();
+      flow_.t = a.t;
+      flow_.s = a.state;
+      switch (a.kind) {
+      case Advance::Kind::step:
+        track_energy(evaluate(flow_.s));
+        if (timed_out()) finish(Status::timeout, observer);
+        break;
+      case Advance::Kind::root:
+        apply(a.guard, observer);
+        if (status_ == Status::running && !in_flight()) restart();
+        break;
+      case Advance::Kind::failure: finish(Status::integration_failed, observer); break;
+      }
     }
     if constexpr (requires { observer.on_step(*this); }) observer.on_step(*this);
   }
