@@ -58,8 +58,9 @@ TEST_CASE("A vertical hop keeps its apex height and has the spring-mass bounce's
   // flight between take-off and touchdown lasts 2 v0 / g.
   // The start has vx = 1e-6 m/s, not 0: cos(pi/2) rounds to 6e-17, so the toe lands that far
   // ahead of the mass, and with no forward speed its braking turns vx negative (backward). A
-  // leg at the vertical is unstable forward (vx grows ~2.4 times a hop), but from 1e-6 m/s
-  // the hop stays vertical to ~1e-10 m in four hops.
+  // leg at the vertical is unstable forward (vx grows ~2.4 times a hop), but from 1e-6 m/s the
+  // mass moves 1.4e-5 m forward in four hops, which changes the vertical motion by
+  // ~(1.4e-5 / l0)^2: the contact time agrees with the formula to ~1e-11 s.
   WalkSettings s;
   s.touchdown_angle = std::numbers::pi / 2.0;
   s.rules = Rules::flight;
