@@ -50,9 +50,8 @@ std::uintmax_t size_of(const fs::path& p) {
   return ec ? 0 : n;
 }
 
-/// scan_grid run with `args` in the background until its journal holds `records` chunks, then
-/// sent `signal`; returns its exit code (128 + the signal if it ended by it).
-int stop_when(const std::vector<std::string>& args, const fs::path& journal, int records, int signal) {
+/// scan_grid started with `args` in the background, its stderr discarded; returns its pid.
+pid_t start(const std::vector<std::string>& args) {
   const pid_t pid = fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
@@ -64,6 +63,13 @@ int stop_when(const std::vector<std::string>& args, const fs::path& journal, int
     execv(argv[0], argv.data());
     _exit(127);
   }
+  return pid;
+}
+
+/// scan_grid run with `args` in the background until its journal holds `records` chunks, then
+/// sent `signal`; returns its exit code (128 + the signal if it ended by it).
+int stop_when(const std::vector<std::string>& args, const fs::path& journal, int records, int signal) {
+  const pid_t pid = start(args);
   int status = 0;
   while (waitpid(pid, &status, WNOHANG) == 0) {
     if (size_of(journal) >= 4096 + records * kRecord) {
@@ -79,17 +85,7 @@ int stop_when(const std::vector<std::string>& args, const fs::path& journal, int
 /// scan_grid run with `args` in the background and sent `signal` after `delay`; returns its exit
 /// code (128 + the signal if it ended by it).
 int stop_after(const std::vector<std::string>& args, std::chrono::milliseconds delay, int signal) {
-  const pid_t pid = fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    std::vector<char*> argv{const_cast<char*>(kScanGrid.c_str())};
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, STDERR_FILENO);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
+  const pid_t pid = start(args);
   std::this_thread::sleep_for(delay);
   kill(pid, signal);
   int status = 0;
