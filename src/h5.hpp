@@ -98,9 +98,9 @@ class Writer {
   /// temporary name (PendingOutput).
   explicit Writer(std::string path, Storage storage = Storage::memory);
 
-  /// A variable on `dims` whose values come later, by write_range(): chunked so that each chunk
-  /// is a contiguous range of its row-major values (the chunk cache then completes chunk after
-  /// chunk of values written in order), and compressed as asked.
+  /// A variable on `dims` whose values come later, by write_range(): contiguous, or deflated in
+  /// chunks that are each a contiguous range of its row-major values (the chunk cache then
+  /// completes chunk after chunk of values written in order).
   template <class T>
   Id streamed_variable(const std::string& name, const std::vector<std::string>& dims,
                        const std::string& long_name, const std::string& units, Compression compression);
@@ -117,7 +117,8 @@ class Writer {
 
   /// A variable on `dims` (each declared by dimension()), row-major data; returns the dataset so
   /// the caller can add attributes. Chunked and deflate-compressed, and written a chunk at a
-  /// time, so that an interrupt stops it (Interrupted) without waiting for the rest.
+  /// time, so that an interrupt stops it (Interrupted) without waiting for the rest; a small one
+  /// (under 16 KiB) is stored whole.
   template <class T>
   Id variable(const std::string& name, const std::vector<std::string>& dims, std::span<const T> data,
               const std::string& long_name, const std::string& units = "");
